@@ -1,0 +1,4 @@
+#include "commands.hpp"
+namespace quadcheck::cli {
+void register_gen(CLI::App& app) { (void)app; }
+}

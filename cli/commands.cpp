@@ -1,0 +1,32 @@
+#include "commands.hpp"
+
+#include <cstdio>
+#include <exception>
+#include <new>
+
+namespace quadcheck::cli {
+namespace {
+int g_status = kExitOk;
+}
+
+int exit_status() { return g_status; }
+
+void run_job(const char* name, const std::function<int()>& job) {
+  try {
+    g_status = job();
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "quadcheck %s: out of memory\n", name);
+    g_status = kExitBadInput;
+  } catch (const std::exception& e) {
+    // Input errors already read "FILE:LINE: what is wrong".
+    std::fprintf(stderr, "%s\n", e.what());
+    g_status = kExitBadInput;
+  }
+}
+
+void register_all(CLI::App& app) {
+  register_gen(app);
+  register_eval(app);
+}
+
+}  // namespace quadcheck::cli

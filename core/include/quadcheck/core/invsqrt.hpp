@@ -1,0 +1,70 @@
+// quadcheck core: the kernel's calcInvSqRoot.
+//
+//   float y = n;
+//   long i = *(long *)&y;          // the read the profile decides
+//   i = 0x5f3759df - (i >> 1);
+//   y = *(float *)&i;
+//   y = y * (threehalfs - ((n * 0.5F) * y * y));
+//
+// The read. Let F be the float's 32 bits and H the 32 bits beyond it.
+//  - 32-bit long: i = (int32)F. i >> 1 is an arithmetic shift, so its low 32
+//    bits are (F >> 1) | (F & 0x80000000). The subtraction can overflow int32
+//    (undefined in C) for inputs with the sign bit set; the model computes it
+//    modulo 2^32, which is what two's-complement hardware does.
+//  - 64-bit long (LP64), little-endian: i = H * 2^32 + F. Bits 0-31 of i >> 1
+//    are (F >> 1) | ((H & 1) << 31); the 64-bit subtraction cannot overflow,
+//    and `*(float *)&i` reads bits 0-31 of the difference, which depend only
+//    on bits 0-31 of the operands. So H matters through its bit 0 alone: when
+//    it is 1, the estimate's sign bit flips and the result is the negative of
+//    the even case (y*y and the Newton factor do not depend on y's sign).
+// The model uses std::bit_cast and unsigned arithmetic: no aliasing, no
+// out-of-bounds read, no signed overflow.
+#pragma once
+
+#include <cstdint>
+
+#include "quadcheck/core/arith.hpp"
+#include "quadcheck/core/float_bits.hpp"
+#include "quadcheck/core/profile.hpp"
+
+namespace quadcheck::core {
+
+inline constexpr std::uint32_t kInvSqrtMagic = 0x5f3759dfu;
+
+// Bits 0-31 of `(long)read(n) >> 1` for the profile's reading.
+constexpr std::uint32_t invsqrt_shifted_low_word(std::uint32_t f, InvSqrtRead read,
+                                                 std::uint32_t beyond) {
+  const std::uint32_t top = read == InvSqrtRead::kInt32 ? (f & kSignBit) : ((beyond & 1u) << 31);
+  return (f >> 1) | top;
+}
+
+// The bit trick alone: the initial estimate's encoding.
+constexpr std::uint32_t invsqrt_estimate_bits(std::uint32_t f, InvSqrtRead read,
+                                              std::uint32_t beyond) {
+  return kInvSqrtMagic - invsqrt_shifted_low_word(f, read, beyond);
+}
+
+struct InvSqrtTrace {
+  float estimate;  // y after the bit trick
+  float result;    // after the Newton step
+};
+
+// calcInvSqRoot under an arithmetic policy.
+template <typename A>
+inline InvSqrtTrace inv_sqrt_traced(float n, InvSqrtRead read, std::uint32_t beyond) {
+  const float threehalfs = 1.5F;
+  // The bit reinterpretation is not a float operation: no flushing of n here.
+  const float y0 = from_bits(invsqrt_estimate_bits(bits(n), read, beyond));
+  const float half_n = A::mul(n, 0.5F);
+  const float t1 = A::mul(half_n, y0);
+  const float t2 = A::mul(t1, y0);
+  const float f = A::sub(threehalfs, t2);
+  return {y0, A::mul(y0, f)};
+}
+
+template <typename A>
+inline float inv_sqrt(float n, InvSqrtRead read, std::uint32_t beyond) {
+  return inv_sqrt_traced<A>(n, read, beyond).result;
+}
+
+}  // namespace quadcheck::core

@@ -1,0 +1,292 @@
+// quadcheck core: the model of dma_master_test, bit for bit.
+//
+// Each statement below mirrors one of the listing's, in its order and types.
+// C evaluates `x * y * z` as (x * y) * z and `p + q + r` as (p + q) + r; the
+// integer constants 2 and 4 are converted to float before multiplying; the
+// double literal 0.0008 widens the float it is compared with.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "quadcheck/core/arith.hpp"
+#include "quadcheck/core/float_bits.hpp"
+#include "quadcheck/core/guards.hpp"
+#include "quadcheck/core/invsqrt.hpp"
+#include "quadcheck/core/layout.hpp"
+#include "quadcheck/core/profile.hpp"
+
+namespace quadcheck::core {
+
+// ---- Inputs and outputs --------------------------------------------------
+
+using Words8 = std::array<float, layout::kOutWords>;
+
+struct Ray {
+  std::array<float, 3> origin{};
+  std::array<float, 3> direction{};
+};
+
+struct KernelInput {
+  Words8 out_init{};             // output words before the call (the kernel keeps 1-7 on a miss)
+  Ray ray{};
+  std::int32_t num_quads = 0;    // the kernel's `int num_quads`
+  std::span<const float> coeffs; // 10 per quadric, quadric-major
+};
+
+enum class Status : std::uint8_t {
+  kOk,
+  // num_quads < 0: defined in C (both loops run zero times), so the model
+  // returns that miss, but no caller of the kernel means it.
+  kCountNegative,
+  // num_quads > 50: the loops would index past buff and t_finals (undefined
+  // behaviour). Nothing is computed; words are out_init.
+  kCountTooLarge,
+  // Fewer than 10 * num_quads coefficients given: a caller error; nothing is
+  // computed or read.
+  kCoeffsMissing,
+};
+
+constexpr const char* status_name(Status s) {
+  switch (s) {
+    case Status::kOk: return "ok";
+    case Status::kCountNegative: return "num_quads_negative";
+    case Status::kCountTooLarge: return "num_quads_above_50";
+    case Status::kCoeffsMissing: return "coefficients_missing";
+  }
+  return "?";
+}
+
+struct Output {
+  Words8 words{};
+  Status status = Status::kOk;
+
+  bool hit() const { return bits(words[layout::kOutT]) != bits(-1.0F); }
+};
+
+// ---- Trace ---------------------------------------------------------------
+
+// What happened to one quadric in the first loop.
+enum class Branch : std::uint8_t {
+  kAZero,        // A == 0: skipped, t_finals[x] stays 0
+  kDiscNegative, // disc < 0: skipped
+  kBehind,       // t1 < 0.0008: skipped
+  kNearRoot,     // t0 > 0.0008: t_finals[x] = t0
+  kFarRoot,      // otherwise: t_finals[x] = t1 (t0 <= 0.0008 or t0 NaN)
+};
+
+constexpr const char* branch_name(Branch b) {
+  switch (b) {
+    case Branch::kAZero: return "a_zero";
+    case Branch::kDiscNegative: return "disc_negative";
+    case Branch::kBehind: return "behind";
+    case Branch::kNearRoot: return "near_root";
+    case Branch::kFarRoot: return "far_root";
+  }
+  return "?";
+}
+inline constexpr std::size_t kBranchCount = 5;
+
+struct QuadTrace {
+  float A, B, C, disc, ds, t0, t1;
+  float t_final;  // what the first loop left in t_finals[x]
+  Branch branch;
+};
+
+struct Trace {
+  std::array<QuadTrace, layout::kMaxQuads> quads;
+  std::int32_t evaluated = 0;   // quadrics the first loop ran over
+  std::int32_t index = -1;      // success_index
+  float t_final = 0;
+  std::array<float, 3> point{};   // pox, poy, poz
+  std::array<float, 3> gradient{};// n_x, n_y, n_z (half the gradient)
+  float norm2 = 0;              // n_x^2 + n_y^2 + n_z^2
+  InvSqrtTrace mod{};
+};
+
+// ---- The epsilon and the initial nearest t ---------------------------------
+
+inline constexpr double kEpsilon = 0.0008;               // a double literal in the listing
+inline constexpr float kEpsilonAsFloat = static_cast<float>(kEpsilon);
+inline constexpr float kInitialTFinal = static_cast<float>(1000000.1);  // `float t_final = 1000000.1;`
+
+template <typename A>
+inline bool below_epsilon(float t, EpsCompare eps) {  // `t < 0.0008`
+  if (eps == EpsCompare::kFloat) return A::lt(t, kEpsilonAsFloat);
+  return static_cast<double>(A::in(t)) < kEpsilon;
+}
+template <typename A>
+inline bool above_epsilon(float t, EpsCompare eps) {  // `t > 0.0008`
+  if (eps == EpsCompare::kFloat) return A::gt(t, kEpsilonAsFloat);
+  return static_cast<double>(A::in(t)) > kEpsilon;
+}
+
+// ---- One quadric: the body of the first loop -------------------------------
+
+// Returns t_finals[x]. `q` points at the quadric's ten coefficients.
+template <typename A>
+inline float quad_candidate(const float* q, const Ray& ray, EpsCompare eps, QuadTrace* tr) {
+  using namespace layout;
+  const float px = ray.origin[0], py = ray.origin[1], pz = ray.origin[2];
+  const float dx = ray.direction[0], dy = ray.direction[1], dz = ray.direction[2];
+  const float a = q[kA], b = q[kB], c = q[kC], d = q[kD], e = q[kE];
+  const float f = q[kF], g = q[kG], h = q[kH], i = q[kI], j = q[kJ];
+  const float two = A::from_int(2);
+  const float four = A::from_int(4);
+  auto mul3 = [](float x, float y, float z) { return A::mul(A::mul(x, y), z); };
+
+  // A = (a*dx*dx) + (2*b*dx*dy) + (2*c*dx*dz) + (e*dy*dy) + (2*f*dy*dz) + (h*dz*dz)
+  float Aq = mul3(a, dx, dx);
+  Aq = A::add(Aq, mul3(A::mul(two, b), dx, dy));
+  Aq = A::add(Aq, mul3(A::mul(two, c), dx, dz));
+  Aq = A::add(Aq, mul3(e, dy, dy));
+  Aq = A::add(Aq, mul3(A::mul(two, f), dy, dz));
+  Aq = A::add(Aq, mul3(h, dz, dz));
+
+  // B = 2 * ((a*px*dx) + (b*(px*dy + dx*py)) + (c*(px*dz + dx*pz)) + (d*dx)
+  //        + (e*py*dy) + (f*(py*dz + dy*pz)) + (g*dy) + (h*pz*dz) + (i*dz))
+  float s = mul3(a, px, dx);
+  s = A::add(s, A::mul(b, A::add(A::mul(px, dy), A::mul(dx, py))));
+  s = A::add(s, A::mul(c, A::add(A::mul(px, dz), A::mul(dx, pz))));
+  s = A::add(s, A::mul(d, dx));
+  s = A::add(s, mul3(e, py, dy));
+  s = A::add(s, A::mul(f, A::add(A::mul(py, dz), A::mul(dy, pz))));
+  s = A::add(s, A::mul(g, dy));
+  s = A::add(s, mul3(h, pz, dz));
+  s = A::add(s, A::mul(i, dz));
+  const float Bq = A::mul(two, s);
+
+  // C = (a*px*px) + (2*b*px*py) + (2*c*px*pz) + (2*d*px) + (e*py*py)
+  //   + (2*f*py*pz) + (2*g*py) + (h*pz*pz) + (2*i*pz) + (j)
+  float Cq = mul3(a, px, px);
+  Cq = A::add(Cq, mul3(A::mul(two, b), px, py));
+  Cq = A::add(Cq, mul3(A::mul(two, c), px, pz));
+  Cq = A::add(Cq, A::mul(A::mul(two, d), px));
+  Cq = A::add(Cq, mul3(e, py, py));
+  Cq = A::add(Cq, mul3(A::mul(two, f), py, pz));
+  Cq = A::add(Cq, A::mul(A::mul(two, g), py));
+  Cq = A::add(Cq, mul3(h, pz, pz));
+  Cq = A::add(Cq, A::mul(A::mul(two, i), pz));
+  Cq = A::add(Cq, j);
+
+  auto record = [&](Branch br, float disc, float ds, float t0, float t1, float tf) {
+    if (tr) *tr = QuadTrace{Aq, Bq, Cq, disc, ds, t0, t1, tf, br};
+    return tf;
+  };
+  const float zero = 0.0F;  // t_finals[MAX_QUAD] = { 0.0 }
+  if (A::eq(Aq, A::from_int(0))) return record(Branch::kAZero, zero, zero, zero, zero, zero);
+
+  // disc = (B * B) - (4 * A * C)
+  const float disc = A::sub(A::mul(Bq, Bq), mul3(four, Aq, Cq));
+  if (A::lt(disc, A::from_int(0))) return record(Branch::kDiscNegative, disc, zero, zero, zero, zero);
+
+  const float ds = A::sqrt(disc);
+  const float two_a = A::mul(two, Aq);
+  const float minus_b = negate(Bq);
+  const float t0 = A::div(A::sub(minus_b, ds), two_a);
+  const float t1 = A::div(A::add(minus_b, ds), two_a);
+  if (below_epsilon<A>(t1, eps)) return record(Branch::kBehind, disc, ds, t0, t1, zero);
+  if (above_epsilon<A>(t0, eps)) return record(Branch::kNearRoot, disc, ds, t0, t1, t0);
+  return record(Branch::kFarRoot, disc, ds, t0, t1, t1);
+}
+
+// ---- The whole call ---------------------------------------------------------
+
+template <typename A>
+inline Output evaluate_with(const KernelInput& in, const Profile& prof, Trace* trace) {
+  using namespace layout;
+  Output out{in.out_init, Status::kOk};
+  if (in.num_quads > static_cast<std::int32_t>(kMaxQuads)) {
+    out.status = Status::kCountTooLarge;
+    return out;
+  }
+  const std::size_t n = in.num_quads > 0 ? static_cast<std::size_t>(in.num_quads) : 0;
+  if (in.coeffs.size() < n * kCoeffsPerQuad) {
+    out.status = Status::kCoeffsMissing;
+    return out;
+  }
+  if (in.num_quads < 0) out.status = Status::kCountNegative;
+
+  // First loop: t_finals[x] for each quadric. Second loop: the nearest,
+  // strict < so that the first of equal t wins, 0 meaning "no hit".
+  int success_index = -1;
+  float t_final = kInitialTFinal;
+  const float zero = A::from_int(0);
+  for (std::size_t x = 0; x < n; ++x) {
+    const float tx = quad_candidate<A>(in.coeffs.data() + x * kCoeffsPerQuad, in.ray, prof.eps,
+                                       trace ? &trace->quads[x] : nullptr);
+    // Fusing the two loops is exact: the scan visits the same values in the
+    // same order.
+    if (A::lt(tx, t_final) && A::ne(tx, zero)) {
+      t_final = tx;
+      success_index = static_cast<int>(x);
+    }
+  }
+  if (trace) {
+    trace->evaluated = static_cast<std::int32_t>(n);
+    trace->index = success_index;
+    trace->t_final = t_final;
+  }
+
+  if (success_index >= 0) {
+    const float* q = in.coeffs.data() + static_cast<std::size_t>(success_index) * kCoeffsPerQuad;
+    const auto& o = in.ray.origin;
+    const auto& dir = in.ray.direction;
+    const float pox = A::add(o[0], A::mul(t_final, dir[0]));
+    const float poy = A::add(o[1], A::mul(t_final, dir[1]));
+    const float poz = A::add(o[2], A::mul(t_final, dir[2]));
+    // n = (buff[k0]*pox + buff[k1]*poy + buff[k2]*poz + buff[k3]), left to right
+    auto row = [&](std::size_t k0, std::size_t k1, std::size_t k2, std::size_t k3) {
+      return A::add(A::add(A::add(A::mul(q[k0], pox), A::mul(q[k1], poy)), A::mul(q[k2], poz)), q[k3]);
+    };
+    const float n_x = row(kA, kB, kC, kD);
+    const float n_y = row(kB, kE, kF, kG);
+    const float n_z = row(kC, kF, kH, kI);
+    const float norm2 = A::add(A::add(A::mul(n_x, n_x), A::mul(n_y, n_y)), A::mul(n_z, n_z));
+    const InvSqrtTrace mod = inv_sqrt_traced<A>(norm2, prof.read, prof.beyond);
+
+    out.words[kOutT] = t_final;
+    out.words[kOutPoint + 0] = pox;
+    out.words[kOutPoint + 1] = poy;
+    out.words[kOutPoint + 2] = poz;
+    out.words[kOutNormal + 0] = A::mul(n_x, mod.result);
+    out.words[kOutNormal + 1] = A::mul(n_y, mod.result);
+    out.words[kOutNormal + 2] = A::mul(n_z, mod.result);
+    out.words[kOutIndex] = A::from_int(success_index);
+    if (trace) {
+      trace->point = {pox, poy, poz};
+      trace->gradient = {n_x, n_y, n_z};
+      trace->norm2 = norm2;
+      trace->mod = mod;
+    }
+  } else {
+    out.words[kOutT] = A::from_int(-1);  // buff[0] = -1; words 1-7 keep their input values
+  }
+  return out;
+}
+
+// Evaluates one kernel call under a profile. `trace`, when given, receives the
+// intermediate values. Allocates nothing.
+inline Output evaluate(const KernelInput& in, const Profile& prof = {}, Trace* trace = nullptr) {
+  return with_arith(prof, [&]<typename A>() { return evaluate_with<A>(in, prof, trace); });
+}
+
+// The kernel's own view: a 514-word buffer and num_quads.
+using Buffer = std::array<float, layout::kBufferWords>;
+
+inline KernelInput input_from_buffer(const Buffer& buf, std::int32_t num_quads) {
+  using namespace layout;
+  KernelInput in;
+  for (std::size_t k = 0; k < kOutWords; ++k) in.out_init[k] = buf[k];
+  for (std::size_t k = 0; k < 3; ++k) {
+    in.ray.origin[k] = buf[kRayOrigin + k];
+    in.ray.direction[k] = buf[kRayDirection + k];
+  }
+  in.num_quads = num_quads;
+  in.coeffs = std::span<const float>(buf.data() + kQuadBase, kMaxQuads * kCoeffsPerQuad);
+  return in;
+}
+
+}  // namespace quadcheck::core

@@ -1,0 +1,1 @@
+// quadcheck oracle (being written).

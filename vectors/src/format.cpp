@@ -1,0 +1,1 @@
+// quadcheck vectors: file format (being written).
