@@ -7,6 +7,5 @@ target_include_directories(quadcheck_core INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_compile_features(quadcheck_core INTERFACE cxx_std_20)
 target_compile_options(quadcheck_core INTERFACE
-  -ffp-contract=off      # no a*b+c -> fma
-  -fno-fast-math
-  -fexcess-precision=standard)
+  -ffp-contract=off      # no a*b+c -> fma; FLT_EVAL_METHOD is checked in guards.hpp
+  -fno-fast-math)
