@@ -3,66 +3,93 @@
 // Every operation of the kernel goes through one of these, so that the
 // evaluation order is the listing's and the platform choices (subnormals, NaN
 // encoding) are applied the same way everywhere. The value of a non-NaN result
-// is the IEEE round-to-nearest-even result (after flushing operands, in FTZ
-// mode); only the NaN encoding and the flushing differ between policies.
+// is the IEEE round-to-nearest-even result of the (flushed) operands, then
+// flushed in FTZ mode; only the NaN encoding and the flushing differ between
+// policies. FTZ here flushes a result that is subnormal after IEEE rounding;
+// whether the Xilinx cores decide tininess before rounding (which differs only
+// for exact results within half a subnormal ulp of FLT_MIN) is UNCONFIRMED.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "quadcheck/core/float_bits.hpp"
 #include "quadcheck/core/profile.hpp"
 
 namespace quadcheck::core {
 
-template <Subnormals S, NanMode N>
-struct Arith {
-  static constexpr Subnormals kSub = S;
-  static constexpr NanMode kNan = N;
+// How NaN results are encoded inside a policy: the profile's two modes, and
+// kHost, whatever the host CPU produces. kHost is never a profile option: the
+// model uses it only where a NaN's encoding cannot reach the output region (the
+// per-quadric loop without a trace: a NaN candidate is never selected, and
+// every decision on a NaN is the same whatever its bits).
+enum class NanEncoding : std::uint8_t { kX86, kCanonical, kHost };
 
-  // Operand as the operator core sees it.
-  static float in(float x) {
+constexpr NanEncoding encoding_of(NanMode m) {
+  return m == NanMode::kX86 ? NanEncoding::kX86 : NanEncoding::kCanonical;
+}
+
+// Every operand of an operation below is a value "in the policy's domain":
+// a result of another operation, a constant of the listing, or a buffer word
+// passed through load(). load() flushes subnormals in FTZ mode; results are
+// flushed as they are made, so operands need no second look.
+template <Subnormals S, NanEncoding N>
+struct ArithPolicy {
+  static constexpr Subnormals kSub = S;
+  static constexpr NanEncoding kNan = N;
+  // The same policy with host NaN encoding, for code whose NaN bits are unobservable.
+  using ValueOnly = ArithPolicy<S, NanEncoding::kHost>;
+
+  // A buffer word as an operator core sees it.
+  static float load(float x) { return flush(x); }
+
+  static float flush(float x) {
     if constexpr (S == Subnormals::kFlushToZero) {
-      if (is_subnormal(x)) return from_bits(bits(x) & kSignBit);
+      // |x| < FLT_MIN and not zero: zero with x's sign. Branch-free; NaN and
+      // zero pass unchanged.
+      return std::fabs(x) < std::numeric_limits<float>::min() ? std::copysign(0.0F, x) : x;
+    } else {
+      return x;
     }
-    return x;
   }
 
-  // Result as the operator core delivers it. `a` and `b` are the (flushed)
-  // operands in C source order, used only when the result is a NaN.
+  // Result of an operation on a and b (C source order) as the core delivers it.
   static float out(float r, float a, float b) {
-    if (r != r) [[unlikely]] {
-      if constexpr (N == NanMode::kCanonical) {
-        return from_bits(kCanonicalNan);
-      } else {
-        if (a != a) return from_bits(bits(a) | kQuietBit);
-        if (b != b) return from_bits(bits(b) | kQuietBit);
-        return from_bits(kX86DefaultNan);
+    if constexpr (N != NanEncoding::kHost) {
+      if (r != r) [[unlikely]] {
+        if constexpr (N == NanEncoding::kCanonical) {
+          return from_bits(kCanonicalNan);
+        } else {
+          if (a != a) return from_bits(bits(a) | kQuietBit);
+          if (b != b) return from_bits(bits(b) | kQuietBit);
+          return from_bits(kX86DefaultNan);
+        }
       }
     }
-    if constexpr (S == Subnormals::kFlushToZero) {
-      if (is_subnormal(r)) return from_bits(bits(r) & kSignBit);
-    }
-    return r;
+    return flush(r);
   }
 
-  static float add(float a, float b) { a = in(a); b = in(b); return out(a + b, a, b); }
-  static float sub(float a, float b) { a = in(a); b = in(b); return out(a - b, a, b); }
-  static float mul(float a, float b) { a = in(a); b = in(b); return out(a * b, a, b); }
-  static float div(float a, float b) { a = in(a); b = in(b); return out(a / b, a, b); }
+  static float add(float a, float b) { return out(a + b, a, b); }
+  static float sub(float a, float b) { return out(a - b, a, b); }
+  static float mul(float a, float b) { return out(a * b, a, b); }
+  static float div(float a, float b) { return out(a / b, a, b); }
   // sqrt of a float: C's double sqrt rounded back to float and C++'s float
   // overload give the same value (both correctly rounded) and the same NaN.
-  static float sqrt(float a) { a = in(a); return out(std::sqrt(a), a, a); }
-  // int -> float conversion of a constant in the listing (2, 4, -1, index):
-  // exact for every value the kernel converts.
+  static float sqrt(float a) { return out(std::sqrt(a), a, a); }
+  // int -> float conversion of a constant in the listing (2, 4, 0, -1, the
+  // index): exact for every value the kernel converts.
   static constexpr float from_int(int v) { return static_cast<float>(v); }
 
-  // Comparisons: IEEE, on flushed operands; NaN compares false.
-  static bool eq(float a, float b) { return in(a) == in(b); }
-  static bool ne(float a, float b) { return in(a) != in(b); }
-  static bool lt(float a, float b) { return in(a) < in(b); }
-  static bool gt(float a, float b) { return in(a) > in(b); }
+  // Comparisons: IEEE; NaN compares false.
+  static bool eq(float a, float b) { return a == b; }
+  static bool ne(float a, float b) { return a != b; }
+  static bool lt(float a, float b) { return a < b; }
+  static bool gt(float a, float b) { return a > b; }
 };
+
+template <Subnormals S, NanMode N>
+using Arith = ArithPolicy<S, encoding_of(N)>;
 
 // Calls f.template operator()<Arith<S, N>>() for the profile's policy.
 template <typename F>

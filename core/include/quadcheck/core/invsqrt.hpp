@@ -55,7 +55,7 @@ inline InvSqrtTrace inv_sqrt_traced(float n, InvSqrtRead read, std::uint32_t bey
   const float threehalfs = 1.5F;
   // The bit reinterpretation is not a float operation: no flushing of n here.
   const float y0 = from_bits(invsqrt_estimate_bits(bits(n), read, beyond));
-  const float half_n = A::mul(n, 0.5F);
+  const float half_n = A::mul(A::load(n), 0.5F);  // n as the multiplier core sees it
   const float t1 = A::mul(half_n, y0);
   const float t2 = A::mul(t1, y0);
   const float f = A::sub(threehalfs, t2);

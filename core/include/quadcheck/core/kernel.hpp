@@ -115,12 +115,12 @@ inline constexpr float kInitialTFinal = static_cast<float>(1000000.1);  // `floa
 template <typename A>
 inline bool below_epsilon(float t, EpsCompare eps) {  // `t < 0.0008`
   if (eps == EpsCompare::kFloat) return A::lt(t, kEpsilonAsFloat);
-  return static_cast<double>(A::in(t)) < kEpsilon;
+  return static_cast<double>(t) < kEpsilon;
 }
 template <typename A>
 inline bool above_epsilon(float t, EpsCompare eps) {  // `t > 0.0008`
   if (eps == EpsCompare::kFloat) return A::gt(t, kEpsilonAsFloat);
-  return static_cast<double>(A::in(t)) > kEpsilon;
+  return static_cast<double>(t) > kEpsilon;
 }
 
 // ---- One quadric: the body of the first loop -------------------------------
@@ -129,10 +129,13 @@ inline bool above_epsilon(float t, EpsCompare eps) {  // `t > 0.0008`
 template <typename A>
 inline float quad_candidate(const float* q, const Ray& ray, EpsCompare eps, QuadTrace* tr) {
   using namespace layout;
-  const float px = ray.origin[0], py = ray.origin[1], pz = ray.origin[2];
-  const float dx = ray.direction[0], dy = ray.direction[1], dz = ray.direction[2];
-  const float a = q[kA], b = q[kB], c = q[kC], d = q[kD], e = q[kE];
-  const float f = q[kF], g = q[kG], h = q[kH], i = q[kI], j = q[kJ];
+  const float px = A::load(ray.origin[0]), py = A::load(ray.origin[1]), pz = A::load(ray.origin[2]);
+  const float dx = A::load(ray.direction[0]), dy = A::load(ray.direction[1]),
+              dz = A::load(ray.direction[2]);
+  const float a = A::load(q[kA]), b = A::load(q[kB]), c = A::load(q[kC]), d = A::load(q[kD]),
+              e = A::load(q[kE]);
+  const float f = A::load(q[kF]), g = A::load(q[kG]), h = A::load(q[kH]), i = A::load(q[kI]),
+              j = A::load(q[kJ]);
   const float two = A::from_int(2);
   const float four = A::from_int(4);
   auto mul3 = [](float x, float y, float z) { return A::mul(A::mul(x, y), z); };
@@ -194,6 +197,28 @@ inline float quad_candidate(const float* q, const Ray& ray, EpsCompare eps, Quad
 
 // ---- The whole call ---------------------------------------------------------
 
+struct Nearest {
+  int index = -1;  // success_index
+  float t = kInitialTFinal;
+};
+
+// The two loops of the listing, fused: the scan visits the same t_finals in
+// the same order, strict < so that the first of equal t wins, 0 meaning "no hit".
+template <typename A>
+inline Nearest nearest(const KernelInput& in, std::size_t n, EpsCompare eps, Trace* trace) {
+  Nearest best;
+  const float zero = A::from_int(0);
+  for (std::size_t x = 0; x < n; ++x) {
+    const float tx = quad_candidate<A>(in.coeffs.data() + x * layout::kCoeffsPerQuad, in.ray, eps,
+                                       trace ? &trace->quads[x] : nullptr);
+    if (A::lt(tx, best.t) && A::ne(tx, zero)) {
+      best.t = tx;
+      best.index = static_cast<int>(x);
+    }
+  }
+  return best;
+}
+
 template <typename A>
 inline Output evaluate_with(const KernelInput& in, const Profile& prof, Trace* trace) {
   using namespace layout;
@@ -209,21 +234,12 @@ inline Output evaluate_with(const KernelInput& in, const Profile& prof, Trace* t
   }
   if (in.num_quads < 0) out.status = Status::kCountNegative;
 
-  // First loop: t_finals[x] for each quadric. Second loop: the nearest,
-  // strict < so that the first of equal t wins, 0 meaning "no hit".
-  int success_index = -1;
-  float t_final = kInitialTFinal;
-  const float zero = A::from_int(0);
-  for (std::size_t x = 0; x < n; ++x) {
-    const float tx = quad_candidate<A>(in.coeffs.data() + x * kCoeffsPerQuad, in.ray, prof.eps,
-                                       trace ? &trace->quads[x] : nullptr);
-    // Fusing the two loops is exact: the scan visits the same values in the
-    // same order.
-    if (A::lt(tx, t_final) && A::ne(tx, zero)) {
-      t_final = tx;
-      success_index = static_cast<int>(x);
-    }
-  }
+  // Without a trace, NaN encodings in the loop are unobservable: a NaN
+  // t_finals[x] is never selected, and no decision depends on a NaN's bits.
+  const Nearest best = trace ? nearest<A>(in, n, prof.eps, trace)
+                             : nearest<typename A::ValueOnly>(in, n, prof.eps, nullptr);
+  const int success_index = best.index;
+  const float t_final = best.t;
   if (trace) {
     trace->evaluated = static_cast<std::int32_t>(n);
     trace->index = success_index;
@@ -232,14 +248,15 @@ inline Output evaluate_with(const KernelInput& in, const Profile& prof, Trace* t
 
   if (success_index >= 0) {
     const float* q = in.coeffs.data() + static_cast<std::size_t>(success_index) * kCoeffsPerQuad;
-    const auto& o = in.ray.origin;
-    const auto& dir = in.ray.direction;
-    const float pox = A::add(o[0], A::mul(t_final, dir[0]));
-    const float poy = A::add(o[1], A::mul(t_final, dir[1]));
-    const float poz = A::add(o[2], A::mul(t_final, dir[2]));
+    auto w = [&](std::size_t k) { return A::load(q[k]); };
+    auto o = [&](std::size_t k) { return A::load(in.ray.origin[k]); };
+    auto dir = [&](std::size_t k) { return A::load(in.ray.direction[k]); };
+    const float pox = A::add(o(0), A::mul(t_final, dir(0)));
+    const float poy = A::add(o(1), A::mul(t_final, dir(1)));
+    const float poz = A::add(o(2), A::mul(t_final, dir(2)));
     // n = (buff[k0]*pox + buff[k1]*poy + buff[k2]*poz + buff[k3]), left to right
     auto row = [&](std::size_t k0, std::size_t k1, std::size_t k2, std::size_t k3) {
-      return A::add(A::add(A::add(A::mul(q[k0], pox), A::mul(q[k1], poy)), A::mul(q[k2], poz)), q[k3]);
+      return A::add(A::add(A::add(A::mul(w(k0), pox), A::mul(w(k1), poy)), A::mul(w(k2), poz)), w(k3));
     };
     const float n_x = row(kA, kB, kC, kD);
     const float n_y = row(kB, kE, kF, kG);
