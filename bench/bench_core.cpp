@@ -72,7 +72,7 @@ void BM_Scalar50(benchmark::State& state, const char* profile_name) {
       static_cast<double>(hits) / (static_cast<double>(state.iterations()) * static_cast<double>(rays.size()));
 }
 BENCHMARK_CAPTURE(BM_Scalar50, intended, "intended");
-BENCHMARK_CAPTURE(BM_Scalar50, csim_lp64_odd, "csim-lp64-odd");
+BENCHMARK_CAPTURE(BM_Scalar50, csim_lp64, "csim-lp64");
 BENCHMARK_CAPTURE(BM_Scalar50, hw_ftz, "hw-ftz");
 
 // One image, as the paper's host: each ray against each batch of <= 50

@@ -1,4 +1,134 @@
+// quadcheck eval: evaluate every vector of a file on a backend.
+//
+// Backends are rows of kBackends: a name, a line for --help, whether it takes
+// a core profile, and a factory for the function that evaluates one vector.
+#include <functional>
+#include <memory>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
 #include "commands.hpp"
+#include "progress.hpp"
+#include "quadcheck/core/kernel.hpp"
+#include "quadcheck/core/profile.hpp"
+#include "quadcheck/vectors/io.hpp"
+
 namespace quadcheck::cli {
-void register_eval(CLI::App& app) { (void)app; }
+namespace {
+
+namespace qv = quadcheck::vectors;
+
+struct BackendSetup {
+  core::Profile profile;     // from --profile
+  std::string profile_name;  // core::profile_name(profile)
+};
+
+// Evaluates one vector into `out` (id, words, status; backend/profile are
+// filled in by the caller).
+using EvalFn = std::function<void(const qv::Vector&, qv::Result& out)>;
+
+struct Backend {
+  std::string_view name;
+  std::string_view what;
+  bool uses_profile;
+  EvalFn (*make)(const BackendSetup&);
+};
+
+EvalFn make_core(const BackendSetup& s) {
+  return [p = s.profile](const qv::Vector& v, qv::Result& out) {
+    const core::Output o = core::evaluate(v.input(), p);
+    out.words = o.words;
+    out.status = o.status;
+  };
 }
+
+constexpr Backend kBackends[] = {
+    {"core", "the bit-exact C++ model (quadcheck::core)", true, &make_core},
+};
+
+const Backend* find_backend(std::string_view name) {
+  for (const auto& b : kBackends)
+    if (b.name == name) return &b;
+  return nullptr;
+}
+
+struct EvalArgs {
+  std::string in;
+  std::string out;
+  std::string backend = "core";
+  std::string profile = std::string(core::default_profile().name);
+};
+
+int run_eval(const EvalArgs& a) {
+  const Backend* be = find_backend(a.backend);
+  if (!be) throw std::runtime_error("quadcheck eval: unknown backend \"" + a.backend + "\"");
+  const auto prof = core::parse_profile(a.profile);
+  if (!prof) throw std::runtime_error("quadcheck eval: bad --profile \"" + a.profile + "\" (see --help)");
+  BackendSetup setup{*prof, core::profile_name(*prof)};
+  const EvalFn eval = be->make(setup);
+
+  qv::VectorReader reader(a.in);
+  nlohmann::ordered_json params;
+  params["input"] = a.in;
+  params["backend"] = a.backend;
+  params["profile"] = be->uses_profile ? setup.profile_name : "";
+  if (be->uses_profile) params["profile_spec"] = core::to_spec(*prof);
+  std::uint64_t seed = 0;
+  if (const auto& p = reader.provenance()) {
+    seed = p->seed;
+    params["input_generator"] = p->generator;
+    params["input_date"] = p->date;
+  }
+  qv::ResultWriter writer(a.out, qv::make_provenance("results", "quadcheck eval", seed, params.dump()));
+
+  Progress progress("eval", "vectors");
+  qv::Vector v;
+  qv::Result r;
+  r.backend = a.backend;
+  r.profile = be->uses_profile ? setup.profile_name : "";
+  while (reader.next(v)) {
+    r.id = v.id;
+    eval(v, r);
+    writer.write(r);
+    const auto size = reader.file_size();
+    progress.update(writer.count(),
+                    size ? static_cast<double>(reader.bytes_read()) / static_cast<double>(size) : -1.0);
+  }
+  progress.finish();
+  writer.commit();
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_eval(CLI::App& app) {
+  auto args = std::make_shared<EvalArgs>();
+  std::string backends, presets;
+  for (const auto& b : kBackends) backends += "\n  " + std::string(b.name) + ": " + std::string(b.what);
+  for (const auto& p : core::kPresets)
+    presets += "\n  " + std::string(p.name) + ": " + std::string(p.what);
+  auto* cmd = app.add_subcommand("eval", "Evaluate every vector of a file on a backend, writing a result file");
+  cmd->add_option("--in,-i", args->in, "Vector file to read (JSON Lines, see docs/vector-format.md)")
+      ->required();
+  cmd->add_option("--out,-o", args->out,
+                  "Result file to write; written to a temporary file and renamed when complete, "
+                  "so nothing is left on an error")
+      ->required();
+  cmd->add_option("--backend,-b", args->backend, "What evaluates the vectors (see below)")
+      ->capture_default_str();
+  cmd->add_option("--profile,-p", args->profile,
+                  "Core profile: a preset name, a preset followed by overrides, or overrides alone, "
+                  "e.g. hw-ftz | intended,sub=ftz | read=lp64,beyond=0x1. Keys: read=int32|lp64, "
+                  "beyond=N, sub=ieee|ftz, nan=x86|canonical, eps=double|float")
+      ->capture_default_str();
+  cmd->footer("Backends:" + backends + "\nProfile presets (the first is the default):" + presets +
+              "\nExit status 0 when every vector was evaluated; 2 on bad input (one line FILE:LINE: what) "
+              "with no output file written.");
+  cmd->callback([args] { run_job("eval", [args] { return run_eval(*args); }); });
+}
+
+}  // namespace quadcheck::cli

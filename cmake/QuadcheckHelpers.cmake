@@ -2,9 +2,12 @@
 add_library(quadcheck_warnings INTERFACE)
 target_compile_options(quadcheck_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  # g++ 12 at -O3 reports -Wrestrict inside libstdc++'s std::string for plain
+  # `"v" + std::to_string(k)` and string::insert (GCC bug 105651).
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
   $<$<BOOL:${QUADCHECK_WERROR}>:-Werror>)
 
-# quadcheck_add_test(NAME name SOURCES ... [LIBS ...] [LABELS ...] [PROPERTIES ...])
+# quadcheck_add_test(NAME name SOURCES ... [LIBS ...] [LABELS ...])
 # One GoogleTest executable registered as one ctest test per test case.
 include(GoogleTest)
 function(quadcheck_add_test)

@@ -1,8 +1,14 @@
 # quadcheck::oracle - the multiprecision judge. The only module that includes
-# Boost.Multiprecision.
+# Boost.Multiprecision (mpz_int over GMP); MPFR for 256-bit approximations.
+# Public headers expose plain types only; Boost, GMP and MPFR stay PRIVATE.
 file(GLOB QUADCHECK_ORACLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(quadcheck_oracle STATIC ${QUADCHECK_ORACLE_SOURCES})
 add_library(quadcheck::oracle ALIAS quadcheck_oracle)
 target_include_directories(quadcheck_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+find_path(QUADCHECK_MPFR_INCLUDE mpfr.h REQUIRED)
+find_library(QUADCHECK_MPFR_LIB mpfr REQUIRED)
+find_library(QUADCHECK_GMP_LIB gmp REQUIRED)
+target_include_directories(quadcheck_oracle SYSTEM PRIVATE ${QUADCHECK_MPFR_INCLUDE})
 target_link_libraries(quadcheck_oracle PUBLIC quadcheck::core quadcheck::vectors
-                      PRIVATE Boost::headers quadcheck_warnings)
+                      PRIVATE Boost::headers ${QUADCHECK_MPFR_LIB} ${QUADCHECK_GMP_LIB} quadcheck_warnings)

@@ -57,12 +57,21 @@ struct NamedProfile {
 };
 
 // The named presets. The first is the default.
-inline constexpr std::array<NamedProfile, 4> kPresets{{
+//  csim-lp64: what the paper's listing does compiled unoptimised (as Vitis C
+//    simulation compiles it) by g++ 12 and clang 14 on x86-64 Linux: the 4
+//    bytes beyond `y` hold `threehalfs` (1.5F = 0x3FC00000), seen in the
+//    disassembly and confirmed on 100k vectors by tests/core's cross-check.
+//  lp64-odd: what an odd word beyond `y` would do (normals negated); a
+//    what-if for other compilers and for synthesis, UNCONFIRMED anywhere.
+inline constexpr std::array<NamedProfile, 5> kPresets{{
     {"intended", Profile{},
      "the source as its author meant it on an x86 host: 32-bit read, IEEE subnormals, x86 NaNs"},
-    {"csim-lp64-odd",
+    {"csim-lp64",
+     Profile{InvSqrtRead::kLp64, 0x3FC00000u, Subnormals::kIeee, NanMode::kX86, EpsCompare::kDouble},
+     "host C simulation on 64-bit Linux (-O0): 8-byte read whose high word is threehalfs"},
+    {"lp64-odd",
      Profile{InvSqrtRead::kLp64, 1u, Subnormals::kIeee, NanMode::kX86, EpsCompare::kDouble},
-     "Vitis C simulation on 64-bit Linux when the word beyond y is odd: 8-byte read flips the normal"},
+     "8-byte read with an odd word beyond y: every normal negated (what-if, UNCONFIRMED)"},
     {"hw-ftz",
      Profile{InvSqrtRead::kLp64, 0u, Subnormals::kFlushToZero, NanMode::kCanonical,
              EpsCompare::kDouble},
@@ -114,6 +123,7 @@ constexpr std::optional<Profile> parse_profile(std::string_view spec) {
     const auto comma = spec.find(',');
     std::string_view item = spec.substr(0, comma);
     spec = comma == std::string_view::npos ? std::string_view{} : spec.substr(comma + 1);
+    if (comma != std::string_view::npos && spec.empty()) return std::nullopt;  // trailing ','
     const auto eq = item.find('=');
     if (eq == std::string_view::npos) {
       if (!first) return std::nullopt;
@@ -158,7 +168,9 @@ inline std::string to_spec(const Profile& p) {
   std::snprintf(beyond, sizeof beyond, "0x%08X", static_cast<unsigned>(p.beyond));
   std::string s;
   s += p.read == InvSqrtRead::kInt32 ? "read=int32" : "read=lp64";
-  if (p.read == InvSqrtRead::kLp64) s += std::string(",beyond=") + beyond;
+  // beyond is used only with lp64, but is part of the profile: spelled whenever
+  // it is not the default, so that the round trip holds for int32 too.
+  if (p.read == InvSqrtRead::kLp64 || p.beyond != 0) s += std::string(",beyond=") + beyond;
   s += p.sub == Subnormals::kIeee ? ",sub=ieee" : ",sub=ftz";
   s += p.nan == NanMode::kX86 ? ",nan=x86" : ",nan=canonical";
   s += p.eps == EpsCompare::kDouble ? ",eps=double" : ",eps=float";

@@ -1,0 +1,495 @@
+// quadcheck oracle: both references, every decision exact (docs/oracle.md).
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+
+#include "exact.hpp"
+#include "fast.hpp"
+#include "internal.hpp"
+#include "quadcheck/oracle/oracle.hpp"
+
+namespace quadcheck::oracle {
+
+namespace detail {
+
+CounterCells& cells() {
+  static CounterCells c;
+  return c;
+}
+
+namespace {
+
+void bump(std::atomic<std::uint64_t>& c) { c.fetch_add(1, std::memory_order_relaxed); }
+
+Sign to_sign(int s) { return s < 0 ? Sign::kNeg : (s > 0 ? Sign::kPos : Sign::kZero); }
+
+// One quadric's working state during an analysis.
+struct QuadState {
+  const float* q = nullptr;
+  QuadInfo info;
+  bool fast = false;  // the filter decided; the intervals below are valid
+  Iv smaller{0, 0}, larger{0, 0}, linear{0, 0};
+  std::optional<ExactQuad> ex;
+
+  const ExactQuad& exact(const core::Ray& ray) {
+    if (!ex) ex = exact_quad(q, ray);
+    return *ex;
+  }
+  Iv interval(Candidate c) const {
+    return c == Candidate::kSmaller ? smaller : (c == Candidate::kLarger ? larger : linear);
+  }
+};
+
+// The exact root `c` of quadric `e` as (p + q sqrt(D)) / r, r > 0.
+Surd exact_root(const ExactQuad& e, Candidate c) {
+  Surd s;
+  s.d = &e.D;
+  if (c == Candidate::kLinear) {  // -C/B
+    const int sb = sign(e.B);
+    s.p = sb > 0 ? -e.C : e.C;
+    s.q = Dy{};
+    s.r = sb > 0 ? e.B : -e.B;
+    return s;
+  }
+  // (-B -+ sqrt D) / (2A) = (-sA B -+ sqrt D) / (2|A|)
+  const int sa = sign(e.A);
+  s.p = sa > 0 ? -e.B : e.B;
+  s.q = dy_from_int(c == Candidate::kSmaller ? -1 : 1);
+  s.r = scaled(sa > 0 ? e.A : -e.A, 1);
+  return s;
+}
+
+// The filter. True when every decision the two references need is certain.
+bool fast_decide(QuadState& s, const core::Ray& ray, double eps) {
+  const FastCoeffs fc = fast_coeffs(s.q, ray);
+  QuadInfo& qi = s.info;
+  qi.A = fc.A, qi.A_err = fc.eA, qi.B = fc.B, qi.B_err = fc.eB;
+  qi.C = fc.C, qi.C_err = fc.eC, qi.disc = fc.D, qi.disc_err = fc.eD;
+  const int sa = sign_with_bound(fc.A, fc.eA, fc.MA);
+  if (sa == 2) return false;
+  if (sa == 0) {
+    const int sb = sign_with_bound(fc.B, fc.eB, fc.MB);
+    if (sb == 2) return false;
+    if (sb == 0) {
+      const int sc = sign_with_bound(fc.C, fc.eC, fc.MC);
+      if (sc == 2) return false;
+      qi.sign_a = Sign::kZero, qi.sign_b = Sign::kZero, qi.sign_c = to_sign(sc);
+      return true;
+    }
+    const Iv lin = iv_div(iv_neg(iv_around(fc.C, fc.eC)), iv_around(fc.B, fc.eB));
+    if (!iv_finite(lin)) return false;
+    const int cl = iv_vs(lin, eps);
+    if (cl == 0) return false;
+    qi.sign_a = Sign::kZero, qi.sign_b = to_sign(sb), qi.linear_vs_eps = to_sign(cl);
+    s.linear = lin;
+    return true;
+  }
+  // A != 0. disc == 0 is certain only when B = C = 0 exactly.
+  int sd;
+  if (fc.MB == 0 && fc.MC == 0) sd = 0;
+  else sd = sign_with_bound(fc.D, fc.eD, 1.0);
+  if (sd == 2 || sd == 0) return false;  // a double root is left to exact arithmetic
+  if (sd < 0) {
+    qi.sign_a = to_sign(sa), qi.sign_disc = Sign::kNeg;
+    return true;
+  }
+  const Iv dv{std::fmax(0.0, next_down(fc.D - fc.eD)), next_up(fc.D + fc.eD)};
+  const Iv sq = iv_sqrt(dv);
+  const Iv bv = iv_around(fc.B, fc.eB);
+  const bool bpos = fc.B >= 0;
+  // q = -B - sign(B) sqrt(D) has no cancellation; (-B -+ sqrt D)/(2A) are
+  // q/(2A) and 2C/q (their product is C/A). These identities hold for the
+  // exact values whatever the true sign of B, so the enclosures are valid.
+  const Iv qv = bpos ? iv_sub(iv_neg(bv), sq) : iv_add(iv_neg(bv), sq);
+  if (iv_contains_zero(qv)) return false;
+  const Iv r1 = iv_div(qv, iv_scale(iv_around(fc.A, fc.eA), 2));
+  const Iv r2 = iv_div(iv_scale(iv_around(fc.C, fc.eC), 2), qv);
+  const Iv t0 = bpos ? r1 : r2;  // (-B - sqrt D)/(2A)
+  const Iv t1 = bpos ? r2 : r1;  // (-B + sqrt D)/(2A)
+  if (!iv_finite(t0) || !iv_finite(t1)) return false;
+  const Iv sm = sa > 0 ? t0 : t1, lg = sa > 0 ? t1 : t0;
+  const int cs = iv_vs(sm, eps), cg = iv_vs(lg, eps);
+  if (cs == 0 || cg == 0) return false;
+  qi.sign_a = to_sign(sa), qi.sign_disc = Sign::kPos;
+  qi.smaller_vs_eps = to_sign(cs), qi.larger_vs_eps = to_sign(cg);
+  s.smaller = sm, s.larger = lg;
+  return true;
+}
+
+void exact_decide(QuadState& s, const core::Ray& ray, const Dy& eps) {
+  const ExactQuad& e = s.exact(ray);
+  QuadInfo& qi = s.info;
+  qi = QuadInfo{};
+  qi.exact_path = true;
+  qi.A = to_double(e.A), qi.B = to_double(e.B), qi.C = to_double(e.C), qi.disc = to_double(e.D);
+  qi.A_err = std::fabs(qi.A) * 0x1p-53, qi.B_err = std::fabs(qi.B) * 0x1p-53;
+  qi.C_err = std::fabs(qi.C) * 0x1p-53, qi.disc_err = std::fabs(qi.disc) * 0x1p-53;
+  const int sa = sign(e.A);
+  qi.sign_a = to_sign(sa);
+  if (sa == 0) {
+    const int sb = sign(e.B);
+    qi.sign_b = to_sign(sb);
+    if (sb == 0) {
+      qi.sign_c = to_sign(sign(e.C));
+    } else {
+      qi.linear_vs_eps = to_sign(cmp(exact_root(e, Candidate::kLinear), eps));
+    }
+    return;
+  }
+  const int sd = sign(e.D);
+  qi.sign_disc = to_sign(sd);
+  if (sd < 0) return;
+  qi.smaller_vs_eps = to_sign(cmp(exact_root(e, Candidate::kSmaller), eps));
+  qi.larger_vs_eps = to_sign(cmp(exact_root(e, Candidate::kLarger), eps));
+}
+
+// sign(t_x - t_y) for two candidates.
+int compare(QuadState& x, Candidate cx, QuadState& y, Candidate cy, const core::Ray& ray,
+            bool force_exact) {
+  if (!force_exact && x.fast && y.fast) {
+    const Iv a = x.interval(cx), b = y.interval(cy);
+    if (a.hi < b.lo) return bump(cells().compares_fast), -1;
+    if (a.lo > b.hi) return bump(cells().compares_fast), 1;
+  }
+  bump(cells().compares_exact);
+  const ExactQuad& ex = x.exact(ray);
+  const ExactQuad& ey = y.exact(ray);
+  return cmp(exact_root(ex, cx), exact_root(ey, cy));
+}
+
+// sign(t_x - 1000000.125).
+int compare_cap(QuadState& x, Candidate cx, const core::Ray& ray, bool force_exact) {
+  if (!force_exact && x.fast) {
+    const Iv a = x.interval(cx);
+    if (a.hi < kCap) return bump(cells().compares_fast), -1;
+    if (a.lo > kCap) return bump(cells().compares_fast), 1;
+  }
+  bump(cells().compares_exact);
+  static const Dy cap = dy_from_float(core::kInitialTFinal);
+  return cmp(exact_root(x.exact(ray), cx), cap);
+}
+
+// The scan: the first of the smallest candidates; with_cap: below 1000000.125.
+int scan(std::vector<QuadState>& qs, bool kernel, const core::Ray& ray, bool force_exact) {
+  int win = -1;
+  Candidate cw = Candidate::kNone;
+  for (std::size_t x = 0; x < qs.size(); ++x) {
+    const Candidate c = kernel ? qs[x].info.kernel_candidate : qs[x].info.truth_candidate;
+    if (c == Candidate::kNone) continue;
+    bool take;
+    if (win < 0) take = !kernel || compare_cap(qs[x], c, ray, force_exact) < 0;
+    else take = compare(qs[x], c, qs[static_cast<std::size_t>(win)], cw, ray, force_exact) < 0;
+    if (take) win = static_cast<int>(x), cw = c;
+  }
+  return win;
+}
+
+// The matrix rows the kernel's normal uses: n = rows * (p, 1).
+constexpr std::size_t kRow[3][4] = {{core::layout::kA, core::layout::kB, core::layout::kC, core::layout::kD},
+                                    {core::layout::kB, core::layout::kE, core::layout::kF, core::layout::kG},
+                                    {core::layout::kC, core::layout::kF, core::layout::kH, core::layout::kI}};
+
+bool word_of(const Iv& v, float* out) {
+  if (!iv_finite(v)) return false;
+  if (v.lo == 0 && v.hi == 0) return *out = 0.0F, true;  // an exact zero is +0
+  const float a = static_cast<float>(v.lo), b = static_cast<float>(v.hi);  // RN, monotone
+  if (core::bits(a) != core::bits(b)) return false;
+  *out = a;
+  return true;
+}
+
+// Output words from intervals; false when an enclosure straddles a rounding
+// boundary (or overflows, or the normal is near-singular).
+bool fast_outputs(Which which, const QuadState& s, Candidate c, const core::Ray& ray,
+                  const core::Profile& prof, Reference& out) {
+  const Iv t = s.interval(c);
+  Iv p[3], n[3];
+  for (std::size_t k = 0; k < 3; ++k)
+    p[k] = iv_add(iv_point(ray.origin[k]), iv_scale(t, ray.direction[k]));
+  for (std::size_t r = 0; r < 3; ++r) {
+    Iv acc = iv_point(s.q[kRow[r][3]]);
+    for (std::size_t k = 0; k < 3; ++k) acc = iv_add(acc, iv_scale(p[k], s.q[kRow[r][k]]));
+    n[r] = acc;
+  }
+  const Iv norm2 = iv_add(iv_add(iv_sqr(n[0]), iv_sqr(n[1])), iv_sqr(n[2]));
+  if (!iv_finite(norm2) || !(norm2.lo > 0)) return false;
+  Iv nn[3];
+  if (which == Which::kGeometric) {
+    const Iv len = iv_sqrt(norm2);
+    if (!(len.lo > 0)) return false;
+    for (std::size_t r = 0; r < 3; ++r) nn[r] = iv_div(n[r], len);
+  } else {
+    // calcInvSqRoot on float(|n|^2), its Newton step exact:
+    // y = y0 (3/2 - |n|^2 y0^2 / 2); y0^2/2 is exact in double.
+    const float f_lo = static_cast<float>(norm2.lo), f_hi = static_cast<float>(norm2.hi);
+    if (core::bits(f_lo) != core::bits(f_hi)) return false;
+    const double y0 = core::from_bits(core::invsqrt_estimate_bits(core::bits(f_lo), prof.read, prof.beyond));
+    const double k = 0.5 * (y0 * y0);
+    const Iv y = iv_scale(iv_sub(iv_point(1.5), iv_scale(norm2, k)), y0);
+    for (std::size_t r = 0; r < 3; ++r) nn[r] = iv_mul(n[r], y);
+  }
+  core::Words8 w = out.words;
+  if (!word_of(t, &w[core::layout::kOutT])) return false;
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (!word_of(p[k], &w[core::layout::kOutPoint + k])) return false;
+    if (!word_of(nn[k], &w[core::layout::kOutNormal + k])) return false;
+  }
+  out.words = w;
+  auto mid = [](const Iv& v) { return 0.5 * v.lo + 0.5 * v.hi; };
+  out.t = mid(t);
+  for (std::size_t k = 0; k < 3; ++k) out.point[k] = mid(p[k]), out.normal[k] = mid(nn[k]);
+  return true;
+}
+
+void exact_outputs(Which which, QuadState& s, Candidate c, const core::Ray& ray,
+                   const core::Profile& prof, Reference& out) {
+  const ExactQuad& e = s.exact(ray);
+  const Dy& D = e.D;
+  const Surd t = exact_root(e, c);
+  bool mid = false;
+  core::Words8 w = out.words;
+  w[core::layout::kOutT] = round_surd(t, &out.t, &mid);
+  Surd p[3];
+  for (std::size_t k = 0; k < 3; ++k) {
+    const Dy o = dy_from_float(ray.origin[k]), d = dy_from_float(ray.direction[k]);
+    p[k] = Surd{o * t.r + d * t.p, d * t.q, t.r, &D};
+    w[core::layout::kOutPoint + k] = round_surd(p[k], &out.point[k], &mid);
+  }
+  // Gradient rows over the common denominator t.r: n_r = (np_r + nq_r sqrt D) / t.r.
+  Dy np[3], nq[3];
+  for (std::size_t r = 0; r < 3; ++r) {
+    np[r] = dy_from_float(s.q[kRow[r][3]]) * t.r;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const Dy m = dy_from_float(s.q[kRow[r][k]]);
+      np[r] = np[r] + m * p[k].p;
+      nq[r] = nq[r] + m * p[k].q;
+    }
+  }
+  // |n|^2 t.r^2 = N0 + N1 sqrt D.
+  Dy N0, N1;
+  for (std::size_t r = 0; r < 3; ++r) {
+    N0 = N0 + np[r] * np[r] + nq[r] * nq[r] * D;
+    N1 = N1 + scaled(np[r] * nq[r], 1);
+  }
+  const Surd n2{N0, N1, t.r * t.r, &D};
+  const bool singular = sign(n2) == 0;
+  out.normal_defined = !singular;
+  if (which == Which::kGeometric) {
+    if (singular) {
+      for (std::size_t r = 0; r < 3; ++r) {
+        w[core::layout::kOutNormal + r] = core::from_bits(core::kCanonicalNan);
+        out.normal[r] = std::numeric_limits<double>::quiet_NaN();
+      }
+    } else {
+      Mp len;
+      approx(len.v, Surd{N0, N1, dy_from_int(1), &D});
+      mpfr_sqrt(len.v, len.v, MPFR_RNDN);
+      for (std::size_t r = 0; r < 3; ++r) {
+        const Surd v{np[r], nq[r], dy_from_int(1), &D};
+        Mp y;
+        float word = 0.0F;
+        double approx_d = 0;
+        if (approx(y.v, v)) {
+          // v (1+g3), |n| t.r (1+g3)(1+d)^(1/2)..., one division: relative
+          // error < 2^-(kPrec-5) <= 2^-kApproxBits.
+          mpfr_div(y.v, y.v, len.v, MPFR_RNDN);
+          approx_d = mpfr_get_d(y.v, MPFR_RNDN);
+          const int sv = sign(v);
+          word = round_to_float(
+              y.v,
+              [&](const Dy& m) {
+                // sign(v / sqrt(N) - m)
+                const int sm = sign(m);
+                if (sm == 0) return sv;
+                if (sv != sm) return sv;
+                const Dy m2 = m * m;
+                const int sq = sign_surd(np[r] * np[r] + nq[r] * nq[r] * D - m2 * N0,
+                                         scaled(np[r] * nq[r], 1) - m2 * N1, D);
+                return sv > 0 ? sq : -sq;
+              },
+              &mid);
+        }
+        w[core::layout::kOutNormal + r] = word;
+        out.normal[r] = approx_d;
+      }
+    }
+  } else {
+    double unused = 0;
+    const float nf = round_surd(n2, &unused, &mid);
+    const float y0f = core::from_bits(core::invsqrt_estimate_bits(core::bits(nf), prof.read, prof.beyond));
+    const Dy y0 = dy_from_float(y0f);
+    const Dy y03 = y0 * y0 * y0;
+    const Dy r2 = t.r * t.r;
+    // y = y0 (3/2 - (|n|^2 / 2) y0^2) = (3/2 y0 r2 - y0^3/2 N0 - y0^3/2 N1 sqrt D) / r2
+    const Surd y{scaled(dy_from_int(3) * y0 * r2, -1) - scaled(y03 * N0, -1), -scaled(y03 * N1, -1), r2, &D};
+    for (std::size_t r = 0; r < 3; ++r) {
+      const Surd nr = mul(Surd{np[r], nq[r], t.r, &D}, y);
+      w[core::layout::kOutNormal + r] = round_surd(nr, &out.normal[r], &mid);
+    }
+  }
+  out.words = w;
+  if (mid) bump(cells().midpoints_exact);
+}
+
+void fill_reference(Which which, std::vector<QuadState>& qs, int win, const vectors::Vector& v,
+                    const Options& opt, Reference& out) {
+  out.which = which;
+  out.defined = true;
+  out.words = v.out_init;
+  out.index = win;
+  out.normal_defined = true;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (win < 0) {
+    out.candidate = Candidate::kNone;
+    out.words[core::layout::kOutT] = -1.0F;
+    out.t = nan;
+    out.point = {nan, nan, nan};
+    out.normal = {nan, nan, nan};
+    return;
+  }
+  QuadState& s = qs[static_cast<std::size_t>(win)];
+  const Candidate c = which == Which::kExactKernel ? s.info.kernel_candidate : s.info.truth_candidate;
+  out.candidate = c;
+  out.words[core::layout::kOutIndex] = static_cast<float>(win);
+  if (!opt.force_exact && s.fast && fast_outputs(which, s, c, v.ray, opt.profile, out)) {
+    bump(cells().outputs_fast);
+    return;
+  }
+  bump(cells().outputs_exact);
+  exact_outputs(which, s, c, v.ray, opt.profile, out);
+}
+
+}  // namespace
+
+// Branch, candidates and per-quadric kind from the exact decisions.
+bool derive(QuadInfo& qi) {
+  using core::Branch;
+  const auto pos = [](Sign s) { return s == Sign::kPos; };
+  qi.kernel_candidate = Candidate::kNone;
+  qi.truth_candidate = Candidate::kNone;
+  qi.geometry = Class::kAgreesExactly;
+  qi.ray_in_surface = false;
+  if (qi.sign_a == Sign::kZero) {
+    qi.exact_branch = Branch::kAZero;
+    if (qi.sign_b == Sign::kZero) {
+      qi.ray_in_surface = qi.sign_c == Sign::kZero;
+    } else if (pos(qi.linear_vs_eps)) {
+      qi.truth_candidate = Candidate::kLinear;
+      qi.geometry = Class::kGeomLinearSkipped;
+    }
+    return true;
+  }
+  if (qi.sign_disc == Sign::kNeg) {
+    qi.exact_branch = Branch::kDiscNegative;
+    return true;
+  }
+  const bool a_pos = qi.sign_a == Sign::kPos;
+  // The kernel's t0 = (-B - sqrt D)/(2A), t1 = (-B + sqrt D)/(2A).
+  const Sign t0 = a_pos ? qi.smaller_vs_eps : qi.larger_vs_eps;
+  const Sign t1 = a_pos ? qi.larger_vs_eps : qi.smaller_vs_eps;
+  const Candidate c0 = a_pos ? Candidate::kSmaller : Candidate::kLarger;
+  const Candidate c1 = a_pos ? Candidate::kLarger : Candidate::kSmaller;
+  if (t1 == Sign::kNeg) qi.exact_branch = Branch::kBehind;
+  else if (t0 == Sign::kPos) qi.exact_branch = Branch::kNearRoot, qi.kernel_candidate = c0;
+  else qi.exact_branch = Branch::kFarRoot, qi.kernel_candidate = c1;
+  if (pos(qi.smaller_vs_eps)) qi.truth_candidate = Candidate::kSmaller;
+  else if (pos(qi.larger_vs_eps)) qi.truth_candidate = Candidate::kLarger;
+  const Candidate k = qi.kernel_candidate, g = qi.truth_candidate;
+  if (k == g) return true;
+  const bool double_root = qi.sign_disc == Sign::kZero;
+  if (double_root && k != Candidate::kNone && g != Candidate::kNone) return true;  // same value
+  if (a_pos) {
+    // Only possibility: larger root == eps taken, nothing beyond eps.
+    if (k == Candidate::kLarger && g == Candidate::kNone) return qi.geometry = Class::kGeomEpsBoundary, true;
+  } else {
+    if (k == Candidate::kNone && g == Candidate::kLarger)
+      return qi.geometry = Class::kGeomNegativeAInsideSkipped, true;
+    if (k == Candidate::kLarger && g == Candidate::kSmaller)
+      return qi.geometry = Class::kGeomNegativeAFarRoot, true;
+    if (k == Candidate::kSmaller && g == Candidate::kNone) return qi.geometry = Class::kGeomEpsBoundary, true;
+  }
+  qi.geometry = Class::kUnexplained;
+  return false;
+}
+
+Domain domain_of(const vectors::Vector& v) {
+  if (v.num_quads < 0) return Domain::kCountNegative;
+  if (v.num_quads > static_cast<std::int32_t>(core::layout::kMaxQuads)) return Domain::kCountAbove50;
+  if (v.quads.size() < static_cast<std::size_t>(v.num_quads)) return Domain::kCoeffsMissing;
+  auto finite = [](float x) { return (core::bits(x) & core::kExpMask) != core::kExpMask; };
+  for (std::size_t k = 0; k < 3; ++k)
+    if (!finite(v.ray.origin[k]) || !finite(v.ray.direction[k])) return Domain::kNonFinite;
+  for (std::size_t x = 0; x < static_cast<std::size_t>(v.num_quads); ++x)
+    for (float c : v.quads[x])
+      if (!finite(c)) return Domain::kNonFinite;
+  return Domain::kOk;
+}
+
+Analysis analyze_impl(const vectors::Vector& v, const Options& opt, bool want_a, bool want_b) {
+  Analysis an;
+  an.domain = domain_of(v);
+  an.exact_kernel.which = Which::kExactKernel;
+  an.geometric.which = Which::kGeometric;
+  if (an.domain != Domain::kOk) {
+    for (Reference* r : {&an.exact_kernel, &an.geometric}) {
+      r->defined = false;
+      r->words = v.out_init;
+      r->words[core::layout::kOutT] = -1.0F;
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      r->t = nan, r->point = {nan, nan, nan}, r->normal = {nan, nan, nan};
+    }
+    return an;
+  }
+  const double eps = epsilon(opt.profile);
+  const Dy eps_dy = dy_from_double(eps);
+  const std::size_t n = static_cast<std::size_t>(v.num_quads);
+  std::vector<QuadState> qs(n);
+  for (std::size_t x = 0; x < n; ++x) {
+    QuadState& s = qs[x];
+    s.q = v.quads[x].data();
+    s.fast = !opt.force_exact && fast_decide(s, v.ray, eps);
+    if (s.fast) {
+      bump(cells().quads_fast);
+    } else {
+      bump(cells().quads_exact);
+      exact_decide(s, v.ray, eps_dy);
+    }
+    if (!derive(s.info)) throw std::logic_error("oracle: per-quadric case analysis incomplete");
+  }
+  if (want_a) fill_reference(Which::kExactKernel, qs, scan(qs, true, v.ray, opt.force_exact), v, opt, an.exact_kernel);
+  if (want_b) fill_reference(Which::kGeometric, qs, scan(qs, false, v.ray, opt.force_exact), v, opt, an.geometric);
+  an.quads.reserve(n);
+  for (auto& s : qs) an.quads.push_back(s.info);
+  return an;
+}
+
+}  // namespace detail
+
+double epsilon(const core::Profile& p) {
+  return p.eps == core::EpsCompare::kFloat ? static_cast<double>(core::kEpsilonAsFloat) : core::kEpsilon;
+}
+
+Analysis analyze(const vectors::Vector& v, const Options& opt) { return detail::analyze_impl(v, opt, true, true); }
+
+Reference reference(const vectors::Vector& v, Which which, const Options& opt) {
+  Analysis an = detail::analyze_impl(v, opt, which == Which::kExactKernel, which == Which::kGeometric);
+  return which == Which::kExactKernel ? an.exact_kernel : an.geometric;
+}
+
+Counters counters() {
+  auto& c = detail::cells();
+  auto ld = [](const std::atomic<std::uint64_t>& a) { return a.load(std::memory_order_relaxed); };
+  return Counters{ld(c.quads_fast),   ld(c.quads_exact),   ld(c.compares_fast), ld(c.compares_exact),
+                  ld(c.outputs_fast), ld(c.outputs_exact), ld(c.midpoints_exact)};
+}
+
+void reset_counters() {
+  auto& c = detail::cells();
+  for (auto* a : {&c.quads_fast, &c.quads_exact, &c.compares_fast, &c.compares_exact, &c.outputs_fast,
+                  &c.outputs_exact, &c.midpoints_exact})
+    a->store(0, std::memory_order_relaxed);
+}
+
+}  // namespace quadcheck::oracle

@@ -1,0 +1,200 @@
+// quadcheck oracle, internal: the certified double filter.
+//
+// Stage 1 (semi-static, Shewchuk/CGAL style): A, B, C and disc in double
+// with a proven bound on the absolute error, computed from the sums of the
+// terms' magnitudes. Stage 2: outward-rounded double intervals for roots,
+// hit point and normal. Whenever a bound cannot decide, the caller falls back
+// to exact arithmetic (exact.hpp). Proofs below; summary in docs/oracle.md.
+//
+// Notation: u = 2^-53, gamma_n = n u / (1 - n u), fl() a double operation
+// rounded to nearest. Standard model: fl(x op y) = (x op y)(1 + d), |d| <= u,
+// whenever the result is normal or the operation is an addition (a subnormal
+// sum is exact).
+//
+// No underflow, no overflow (finite float inputs). Every float is a multiple
+// of 2^-149 with magnitude < 2^128. A product of two floats has at most 48
+// significant bits: exact in double. Every term of A, B, C is a multiple of
+// 2^-447 (three float factors) or of a coarser power (fewer factors, or the
+// factor 2); rounding a multiple of 2^k to 53 bits gives a multiple of 2^k
+// (either it is exact, or the ulp it rounds to exceeds 2^k), and so does
+// a rounded sum. Hence every nonzero term, A^, B^, C^ and M^ is >= 2^-447 in
+// magnitude, and B^ B^, 4 A^ C^ are multiples of 2^-894: all normal
+// (2^-1022 is the smallest normal). Magnitudes: |terms| < 2^386, M^_A < 2^388,
+// M^_B, M^_C < 2^391, the products in disc < 2^784: far below 2^1024.
+// So the standard model holds for every value operation of stage 1.
+#pragma once
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+
+#include "quadcheck/core/kernel.hpp"
+
+namespace quadcheck::oracle::detail {
+
+// ---- Outward rounding ------------------------------------------------------
+
+// Every double operation used in stage 2 (+, -, *, /, sqrt, and float->double)
+// is correctly rounded, so the exact result lies within one ulp of the
+// rounded one, in the subnormal range too: next_down(fl(x)) <= x <=
+// next_up(fl(x)). Infinite or NaN endpoints make the caller fall back.
+inline double next_up(double x) {
+  if (x != x || x == INFINITY) return x;
+  if (x == 0) return 0x1p-1074;
+  const std::uint64_t u = std::bit_cast<std::uint64_t>(x);
+  return std::bit_cast<double>(x > 0 ? u + 1 : u - 1);
+}
+inline double next_down(double x) { return -next_up(-x); }
+
+struct Iv {
+  double lo, hi;
+};
+
+inline Iv iv_point(double x) { return {x, x}; }
+inline bool iv_finite(const Iv& a) { return std::isfinite(a.lo) && std::isfinite(a.hi); }
+inline bool iv_is_zero(const Iv& a) { return a.lo == 0 && a.hi == 0; }
+inline bool iv_contains_zero(const Iv& a) { return a.lo <= 0 && a.hi >= 0; }
+
+inline Iv iv_add(const Iv& a, const Iv& b) {
+  if (iv_is_zero(a)) return b;  // exact
+  if (iv_is_zero(b)) return a;
+  return {next_down(a.lo + b.lo), next_up(a.hi + b.hi)};
+}
+inline Iv iv_neg(const Iv& a) { return {-a.hi, -a.lo}; }
+inline Iv iv_sub(const Iv& a, const Iv& b) { return iv_add(a, iv_neg(b)); }
+// a * k for a double k (exact point).
+inline Iv iv_scale(const Iv& a, double k) {
+  if (k == 0 || iv_is_zero(a)) return {0.0, 0.0};
+  if (k > 0) return {next_down(a.lo * k), next_up(a.hi * k)};
+  return {next_down(a.hi * k), next_up(a.lo * k)};
+}
+inline Iv iv_mul(const Iv& a, const Iv& b) {
+  if (iv_is_zero(a) || iv_is_zero(b)) return {0.0, 0.0};
+  const double p1 = a.lo * b.lo, p2 = a.lo * b.hi, p3 = a.hi * b.lo, p4 = a.hi * b.hi;
+  return {next_down(std::fmin(std::fmin(p1, p2), std::fmin(p3, p4))),
+          next_up(std::fmax(std::fmax(p1, p2), std::fmax(p3, p4)))};
+}
+inline Iv iv_sqr(const Iv& a) {
+  const double l = a.lo * a.lo, h = a.hi * a.hi;
+  if (iv_contains_zero(a)) return {0.0, next_up(std::fmax(l, h))};
+  return {next_down(std::fmin(l, h)), next_up(std::fmax(l, h))};
+}
+// b must not contain zero.
+inline Iv iv_div(const Iv& a, const Iv& b) {
+  const double p1 = a.lo / b.lo, p2 = a.lo / b.hi, p3 = a.hi / b.lo, p4 = a.hi / b.hi;
+  return {next_down(std::fmin(std::fmin(p1, p2), std::fmin(p3, p4))),
+          next_up(std::fmax(std::fmax(p1, p2), std::fmax(p3, p4)))};
+}
+inline Iv iv_sqrt(const Iv& a) {  // a.lo >= 0
+  return {std::fmax(0.0, next_down(std::sqrt(a.lo))), next_up(std::sqrt(a.hi))};
+}
+
+// Three-way decision of `x - k` for x in the interval: -1, +1, or 0 = unknown
+// (the interval touches k; equality is left to exact arithmetic).
+inline int iv_vs(const Iv& a, double k) {
+  if (a.hi < k) return -1;
+  if (a.lo > k) return 1;
+  return 0;
+}
+
+// ---- Stage 1: A, B, C, disc with error bounds --------------------------------
+
+struct FastCoeffs {
+  double A, MA, eA;  // |A^ - A| <= eA; MA = fl(sum |terms|)
+  double B, MB, eB;
+  double C, MC, eC;
+  double D, eD;      // disc
+};
+
+// A: six terms, each one rounding ((c x) is exact, (c x) y rounds once; the
+// factor 2 is exact): t^_i = t_i (1 + d_i). Recursive summation adds five
+// roundings: A^ = sum t_i (1 + theta_6), so |A^ - A| <= gamma_6 sum |t_i|.
+// With |t_i| <= |t^_i| / (1 - u) and M^_A = fl(sum |t^_i|) >= (1 - gamma_5)
+// sum |t^_i|: |A^ - A| <= gamma_6 / ((1 - u)(1 - gamma_5)) M^_A < 7u M^_A.
+// We use eA = 8u M^_A (a power-of-two scaling: exact).
+//
+// B: B = 2 sum s_i, nine terms with at most two roundings each (b (px dy +
+// dx py): the inner products are exact, the inner sum and the product round),
+// eight additions: B^ = 2 sum s_i (1 + theta_10). With |s_i| <= |s^_i| /
+// (1 - gamma_2) and M^_B = 2 fl(sum |s^_i|) >= 2 (1 - gamma_8) sum |s^_i|:
+// |B^ - B| <= gamma_10 / ((1 - gamma_2)(1 - gamma_8)) M^_B < 11u M^_B.
+// We use eB = fl(fl(3 M^_B) 2^-51) >= 12u (1 - u) M^_B > 11u M^_B.
+//
+// C: ten terms with at most one rounding each, nine additions: theta_10;
+// |C^ - C| <= gamma_10 / ((1 - u)(1 - gamma_9)) M^_C < 11u M^_C; eC as eB.
+//
+// disc: D^ = fl(fl(B^ B^) - fl(fl(4 A^) C^)) (4 A^ exact). With
+// |B^| <= M^_B, |A^| <= M^_A, |C^| <= M^_C (rounding is monotone, so
+// |fl(sum x)| <= fl(sum |x|) term by term) and eA = a M^_A, eB = b M^_B,
+// eC = c M^_C (a = 8u, b = c = 12u):
+//   |D^ - D| <= |D^ - (B^^2 - 4 A^ C^)| + |B^^2 - B^2| + 4 |A^ C^ - A C|
+//            <= gamma_2 (B^^2 + 4|A^ C^|) + eB (2|B^| + eB)
+//               + 4 (|A^| eC + |C| eA)
+//            <= (gamma_2 + 2b + b^2) M^_B^2 + 4 (gamma_2 + c + a + a c) M^_A M^_C
+//            <= 26.01u M^_B^2 + 4 * 22.01u M^_A M^_C <= 27u (M^_B^2 + 4 M^_A M^_C).
+// We use eD = fl(fl(7 X) 2^-51) with X = fl(fl(M^_B M^_B) + fl(fl(4 M^_A) M^_C));
+// three roundings below the exact sum at most, so eD >= 28u (1 - u)^3 (...)
+// > 27u (...). The bound computations cannot underflow (operands >= 2^-447).
+inline FastCoeffs fast_coeffs(const float* q, const core::Ray& ray) {
+  using namespace core::layout;
+  const double a = q[kA], b = q[kB], c = q[kC], d = q[kD], e = q[kE];
+  const double f = q[kF], g = q[kG], h = q[kH], i = q[kI], j = q[kJ];
+  const double px = ray.origin[0], py = ray.origin[1], pz = ray.origin[2];
+  const double dx = ray.direction[0], dy = ray.direction[1], dz = ray.direction[2];
+  const double b2 = 2 * b, c2 = 2 * c, f2 = 2 * f;
+  FastCoeffs r;
+  {
+    const double t0 = (a * dx) * dx, t1 = (b2 * dx) * dy, t2 = (c2 * dx) * dz;
+    const double t3 = (e * dy) * dy, t4 = (f2 * dy) * dz, t5 = (h * dz) * dz;
+    r.A = ((((t0 + t1) + t2) + t3) + t4) + t5;
+    r.MA = ((((std::fabs(t0) + std::fabs(t1)) + std::fabs(t2)) + std::fabs(t3)) + std::fabs(t4)) +
+           std::fabs(t5);
+    r.eA = 0x1p-50 * r.MA;
+  }
+  {
+    const double s0 = (a * px) * dx, s1 = b * (px * dy + dx * py), s2 = c * (px * dz + dx * pz);
+    const double s3 = d * dx, s4 = (e * py) * dy, s5 = f * (py * dz + dy * pz), s6 = g * dy;
+    const double s7 = (h * pz) * dz, s8 = i * dz;
+    r.B = 2 * ((((((((s0 + s1) + s2) + s3) + s4) + s5) + s6) + s7) + s8);
+    r.MB = 2 * ((((((((std::fabs(s0) + std::fabs(s1)) + std::fabs(s2)) + std::fabs(s3)) +
+                     std::fabs(s4)) +
+                    std::fabs(s5)) +
+                   std::fabs(s6)) +
+                  std::fabs(s7)) +
+                 std::fabs(s8));
+    r.eB = (3 * r.MB) * 0x1p-51;
+  }
+  {
+    const double u0 = (a * px) * px, u1 = (b2 * px) * py, u2 = (c2 * px) * pz, u3 = (2 * d) * px;
+    const double u4 = (e * py) * py, u5 = (f2 * py) * pz, u6 = (2 * g) * py, u7 = (h * pz) * pz;
+    const double u8 = (2 * i) * pz, u9 = j;
+    r.C = ((((((((u0 + u1) + u2) + u3) + u4) + u5) + u6) + u7) + u8) + u9;
+    r.MC = ((((((((std::fabs(u0) + std::fabs(u1)) + std::fabs(u2)) + std::fabs(u3)) + std::fabs(u4)) +
+               std::fabs(u5)) +
+              std::fabs(u6)) +
+             std::fabs(u7)) +
+            std::fabs(u8)) +
+           std::fabs(u9);
+    r.eC = (3 * r.MC) * 0x1p-51;
+  }
+  r.D = r.B * r.B - (4 * r.A) * r.C;
+  r.eD = (7 * (r.MB * r.MB + (4 * r.MA) * r.MC)) * 0x1p-51;
+  return r;
+}
+
+// |x^ - x| <= e  ->  an interval holding x.
+inline Iv iv_around(double x, double e) {
+  if (e == 0) return {x, x};
+  return {next_down(x - e), next_up(x + e)};
+}
+
+// Three-way sign with a bound: M == 0 means the value is exactly zero (every
+// term is zero: no term underflows); |x^| > e decides; otherwise unknown (2).
+inline int sign_with_bound(double x, double e, double m) {
+  if (m == 0) return 0;
+  if (x > e) return 1;
+  if (x < -e) return -1;
+  return 2;
+}
+
+}  // namespace quadcheck::oracle::detail

@@ -1,0 +1,303 @@
+// quadcheck oracle: metrics and the taxonomy (docs/oracle.md, "Taxonomy").
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "internal.hpp"
+#include "quadcheck/oracle/oracle.hpp"
+
+namespace quadcheck::oracle {
+
+const char* domain_name(Domain d) {
+  switch (d) {
+    case Domain::kOk: return "ok";
+    case Domain::kCountNegative: return "num_quads_negative";
+    case Domain::kCountAbove50: return "num_quads_above_50";
+    case Domain::kCoeffsMissing: return "coefficients_missing";
+    case Domain::kNonFinite: return "non_finite_input";
+  }
+  return "?";
+}
+
+const char* sign_name(Sign s) {
+  switch (s) {
+    case Sign::kNeg: return "neg";
+    case Sign::kZero: return "zero";
+    case Sign::kPos: return "pos";
+    case Sign::kNa: return "n/a";
+  }
+  return "?";
+}
+
+const char* candidate_name(Candidate c) {
+  switch (c) {
+    case Candidate::kNone: return "none";
+    case Candidate::kSmaller: return "smaller_root";
+    case Candidate::kLarger: return "larger_root";
+    case Candidate::kLinear: return "linear_root";
+  }
+  return "?";
+}
+
+const char* class_name(Class c) {
+  switch (c) {
+    case Class::kAgreesExactly: return "agrees_exactly";
+    case Class::kRoundingOnly: return "rounding_only";
+    case Class::kFlipAZero: return "flip_a_zero";
+    case Class::kFlipDiscSign: return "flip_disc_sign";
+    case Class::kFlipEpsT1: return "flip_eps_t1";
+    case Class::kFlipEpsT0: return "flip_eps_t0";
+    case Class::kFlipNearest: return "flip_nearest";
+    case Class::kFlipCap: return "flip_cap";
+    case Class::kGeomLinearSkipped: return "geom_linear_skipped";
+    case Class::kGeomNegativeAFarRoot: return "geom_negative_a_far_root";
+    case Class::kGeomNegativeAInsideSkipped: return "geom_negative_a_inside_skipped";
+    case Class::kGeomEpsBoundary: return "geom_eps_boundary";
+    case Class::kGeomBeyondCap: return "geom_beyond_cap";
+    case Class::kGeomNormalReversed: return "geom_normal_reversed";
+    case Class::kDomainCountNegative: return "domain_num_quads_negative";
+    case Class::kDomainCountAbove50: return "domain_num_quads_above_50";
+    case Class::kDomainCoeffsMissing: return "domain_coefficients_missing";
+    case Class::kDomainNonFinite: return "domain_non_finite";
+    case Class::kBackendMismatch: return "backend_mismatch";
+    case Class::kUnexplained: return "UNEXPLAINED";
+  }
+  return "?";
+}
+
+// ---- Metrics ---------------------------------------------------------------
+
+namespace {
+
+std::int64_t ordinal(std::uint32_t u) {
+  // Monotone in the value for non-NaN encodings; -0 and +0 both map to 0.
+  return (u & core::kSignBit) ? -static_cast<std::int64_t>(u & ~core::kSignBit) : static_cast<std::int64_t>(u);
+}
+
+bool is_hit(const core::Words8& w) { return core::bits(w[core::layout::kOutT]) != core::bits(-1.0F); }
+
+}  // namespace
+
+WordMetric word_metric(float kernel, float reference) {
+  WordMetric m;
+  const std::uint32_t a = core::bits(kernel), b = core::bits(reference);
+  m.nan_kernel = core::is_nan_bits(a);
+  m.nan_reference = core::is_nan_bits(b);
+  if (m.nan_kernel || m.nan_reference) {
+    m.ulps = (m.nan_kernel && m.nan_reference) ? 0 : kNanUlps;
+    m.bits = m.ulps == 0 ? 0.0 : 32.0;
+    return m;
+  }
+  const std::int64_t d = ordinal(a) - ordinal(b);
+  m.ulps = static_cast<std::uint64_t>(d < 0 ? -d : d);
+  m.zero_signs_differ = ordinal(a) == 0 && ordinal(b) == 0 && a != b;
+  m.bits = std::log2(1.0 + static_cast<double>(m.ulps));
+  return m;
+}
+
+Metrics metrics(const core::Words8& kernel, const Reference& ref) {
+  Metrics m;
+  const bool hk = is_hit(kernel), hr = is_hit(ref.words);
+  m.hit_agrees = hk == hr;
+  m.index_agrees = core::bits(kernel[core::layout::kOutIndex]) == core::bits(ref.words[core::layout::kOutIndex]);
+  for (std::size_t k = 0; k < core::layout::kOutWords; ++k) m.words[k] = word_metric(kernel[k], ref.words[k]);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  m.normal_angle = nan;
+  m.normal_length_error = nan;
+  if (!(hk && hr)) return m;
+  for (std::size_t k = 0; k < 4; ++k) m.max_bits = std::fmax(m.max_bits, m.words[k].bits);
+  if (!ref.normal_defined) return m;
+  const double kx = kernel[4], ky = kernel[5], kz = kernel[6];
+  const double rx = ref.normal[0], ry = ref.normal[1], rz = ref.normal[2];
+  const double lk = std::sqrt(kx * kx + ky * ky + kz * kz), lr = std::sqrt(rx * rx + ry * ry + rz * rz);
+  if (!std::isfinite(lk) || lk == 0 || !(lr > 0)) return m;
+  const double cx = ky * rz - kz * ry, cy = kz * rx - kx * rz, cz = kx * ry - ky * rx;
+  m.normal_angle = std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz), kx * rx + ky * ry + kz * rz);
+  m.normal_length_error = lk - lr;
+  return m;
+}
+
+// ---- Judgement -------------------------------------------------------------
+
+namespace {
+
+// The outcomes of the kernel's tests in order (A == 0, disc < 0, t1 < eps,
+// t0 > eps) up to the one that decides the branch.
+int outcomes(core::Branch b, bool out[4]) {
+  using core::Branch;
+  for (int i = 0; i < 4; ++i) out[i] = false;
+  switch (b) {
+    case Branch::kAZero: out[0] = true; return 1;
+    case Branch::kDiscNegative: out[1] = true; return 2;
+    case Branch::kBehind: out[2] = true; return 3;
+    case Branch::kNearRoot: out[3] = true; return 4;
+    case Branch::kFarRoot: return 4;
+  }
+  return 4;
+}
+
+Class flip_of(core::Branch kernel, core::Branch exact) {
+  if (kernel == exact) return Class::kAgreesExactly;
+  bool a[4], b[4];
+  const int na = outcomes(kernel, a), nb = outcomes(exact, b);
+  const int n = na < nb ? na : nb;
+  for (int i = 0; i < n; ++i) {
+    if (a[i] != b[i]) {
+      static constexpr Class kTest[4] = {Class::kFlipAZero, Class::kFlipDiscSign, Class::kFlipEpsT1,
+                                         Class::kFlipEpsT0};
+      return kTest[i];
+    }
+  }
+  return Class::kUnexplained;
+}
+
+bool same_value(const QuadInfo& q, Candidate a, Candidate b) {
+  if (a == b) return true;
+  const bool roots = (a == Candidate::kSmaller || a == Candidate::kLarger) &&
+                     (b == Candidate::kSmaller || b == Candidate::kLarger);
+  return roots && q.sign_disc == Sign::kZero;
+}
+
+Class domain_class(Domain d) {
+  switch (d) {
+    case Domain::kCountNegative: return Class::kDomainCountNegative;
+    case Domain::kCountAbove50: return Class::kDomainCountAbove50;
+    case Domain::kCoeffsMissing: return Class::kDomainCoeffsMissing;
+    case Domain::kNonFinite: return Class::kDomainNonFinite;
+    case Domain::kOk: break;
+  }
+  return Class::kUnexplained;
+}
+
+std::string fmt(const char* f, auto... args) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, f, args...);
+  return buf;
+}
+
+}  // namespace
+
+Judgement judge(const vectors::Vector& v, const vectors::Result& res, const Options& opt) {
+  Judgement j;
+  Analysis an = analyze(v, opt);
+  j.domain = an.domain;
+  j.exact_kernel = an.exact_kernel;
+  j.geometric = an.geometric;
+  j.quads = std::move(an.quads);
+
+  core::Trace tr;
+  const core::Output model = core::evaluate(v.input(), opt.profile, &tr);
+  j.backend_matches_model = model.status == res.status;
+  for (std::size_t k = 0; k < core::layout::kOutWords; ++k)
+    if (core::bits(model.words[k]) != core::bits(res.words[k])) j.backend_matches_model = false;
+  j.vs_exact = metrics(res.words, j.exact_kernel);
+  j.vs_geometric = metrics(res.words, j.geometric);
+
+  if (j.domain != Domain::kOk) {
+    j.cls = j.rounding = j.geometry = domain_class(j.domain);
+    j.explanation = fmt("outside the kernel's defined domain: %s (num_quads %d)", domain_name(j.domain),
+                        static_cast<int>(v.num_quads));
+    return j;
+  }
+  j.kernel_index = tr.index;
+  const std::size_t n = j.quads.size();
+  for (std::size_t x = 0; x < n; ++x) {
+    QuadInfo& q = j.quads[x];
+    q.kernel_branch = tr.quads[x].branch;
+    q.flip = flip_of(q.kernel_branch, q.exact_branch);
+  }
+
+  // (a) vs (b).
+  const Reference& a = j.exact_kernel;
+  const Reference& b = j.geometric;
+  auto at = [&](std::int32_t i) -> const QuadInfo& { return j.quads[static_cast<std::size_t>(i)]; };
+  const bool same_hit = a.index == b.index && (a.index < 0 || same_value(at(a.index), a.candidate, b.candidate));
+  if (same_hit) {
+    const bool reversed = a.index >= 0 && a.normal_defined && opt.profile.read == core::InvSqrtRead::kLp64 &&
+                          (opt.profile.beyond & 1u) != 0;
+    j.geometry = reversed ? Class::kGeomNormalReversed : Class::kAgreesExactly;
+    j.geometry_quad = reversed ? a.index : -1;
+  } else if (b.index >= 0 && at(b.index).geometry != Class::kAgreesExactly) {
+    j.geometry = at(b.index).geometry, j.geometry_quad = b.index;
+  } else if (a.index >= 0 && at(a.index).geometry != Class::kAgreesExactly) {
+    j.geometry = at(a.index).geometry, j.geometry_quad = a.index;
+  } else if (b.index >= 0 && b.t >= kCap * (1 - 0x1p-30)) {
+    // The truth's winner is one the kernel keeps too (same candidate), so the
+    // scan dropped it: t >= 1000000.125 (the only remaining case).
+    j.geometry = Class::kGeomBeyondCap, j.geometry_quad = b.index;
+  } else {
+    j.geometry = Class::kUnexplained;
+  }
+
+  // kernel vs (a).
+  if (!j.backend_matches_model) {
+    j.rounding = Class::kBackendMismatch;
+  } else {
+    bool equal = true;
+    for (std::size_t k = 0; k < core::layout::kOutWords; ++k)
+      if (core::bits(res.words[k]) != core::bits(a.words[k])) equal = false;
+    const std::int32_t fi = tr.index, ai = a.index;
+    if (equal) {
+      j.rounding = Class::kAgreesExactly;
+    } else if (fi == ai) {
+      if (ai >= 0 && at(ai).flip != Class::kAgreesExactly) j.rounding = at(ai).flip, j.flip_quad = ai;
+      else j.rounding = Class::kRoundingOnly;
+    } else if (fi >= 0 && at(fi).flip != Class::kAgreesExactly) {
+      j.rounding = at(fi).flip, j.flip_quad = fi;
+    } else if (ai >= 0 && at(ai).flip != Class::kAgreesExactly) {
+      j.rounding = at(ai).flip, j.flip_quad = ai;
+    } else {
+      j.rounding = (fi < 0 || ai < 0) ? Class::kFlipCap : Class::kFlipNearest;
+      j.flip_quad = fi >= 0 ? fi : ai;
+    }
+  }
+
+  if (!j.backend_matches_model) j.cls = Class::kBackendMismatch;
+  else if (j.geometry != Class::kAgreesExactly) j.cls = j.geometry;
+  else j.cls = j.rounding;
+  if (j.rounding == Class::kUnexplained) j.cls = Class::kUnexplained;
+  if (j.geometry == Class::kUnexplained) j.cls = Class::kUnexplained;
+
+  // A sentence with the numbers.
+  std::string s;
+  if (j.cls == Class::kBackendMismatch) {
+    s = "the backend's words differ from the core model under profile " + core::profile_name(opt.profile);
+  }
+  if (j.geometry != Class::kAgreesExactly && j.geometry != Class::kUnexplained) {
+    const QuadInfo& q = at(j.geometry_quad);
+    if (!s.empty()) s += "; ";
+    s += fmt("kernel algorithm vs geometry (%s) at quadric %d: kernel takes %s, truth %s (A ~ %.6g); "
+             "exact kernel t = %.9g, truth t = %.9g",
+             class_name(j.geometry), j.geometry_quad, candidate_name(q.kernel_candidate),
+             candidate_name(q.truth_candidate), q.A, a.t, b.t);
+  }
+  if (j.backend_matches_model) {
+    if (!s.empty()) s += "; ";
+    if (j.rounding == Class::kAgreesExactly) {
+      s += "kernel words identical to the exact-arithmetic kernel";
+    } else if (j.rounding == Class::kRoundingOnly) {
+      s += fmt("same decisions and index as exact arithmetic; rounding: t %" PRIu64 " ulp, point %" PRIu64
+               "/%" PRIu64 "/%" PRIu64 " ulp (max %.2f bits), normal angle %.3g rad",
+               j.vs_exact.words[0].ulps, j.vs_exact.words[1].ulps, j.vs_exact.words[2].ulps,
+               j.vs_exact.words[3].ulps, j.vs_exact.max_bits, j.vs_exact.normal_angle);
+    } else if (j.flip_quad >= 0) {
+      const QuadInfo& q = at(j.flip_quad);
+      const core::QuadTrace& t = tr.quads[static_cast<std::size_t>(j.flip_quad)];
+      s += fmt("decision flipped by rounding (%s) at quadric %d: float branch %s, exact %s; float A=%a B=%a "
+               "C=%a disc=%a t0=%a t1=%a; exact A~%.9g disc~%.9g (+-%.2g)%s",
+               class_name(j.rounding), j.flip_quad, core::branch_name(q.kernel_branch),
+               core::branch_name(q.exact_branch), static_cast<double>(t.A), static_cast<double>(t.B),
+               static_cast<double>(t.C), static_cast<double>(t.disc), static_cast<double>(t.t0),
+               static_cast<double>(t.t1), q.A, q.disc, q.disc_err,
+               std::isfinite(t.A) && std::isfinite(t.disc) && std::isfinite(t.t_final) ? ""
+                                                                                          : " (float overflow/NaN)");
+    } else {
+      s += "UNEXPLAINED";
+    }
+  }
+  j.explanation = s;
+  return j;
+}
+
+}  // namespace quadcheck::oracle

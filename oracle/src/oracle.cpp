@@ -1,1 +1,0 @@
-// quadcheck oracle (being written).

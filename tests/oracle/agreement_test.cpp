@@ -1,0 +1,287 @@
+// Property: the certified filter decides exactly as exact arithmetic does, on
+// >= 1M generated vectors (typical scenes and adversarial ones: A near zero,
+// disc near zero, roots near eps, huge exponent spans, subnormals, inf, NaN).
+// Every decision, both references' words and the judge's class must agree;
+// the class is never kUnexplained.
+//
+// QUADCHECK_SCALE (default 1) multiplies the vector count; QUADCHECK_SEED
+// changes the seed. Runs on 2 threads.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+#include <thread>
+
+#include "support.hpp"
+
+namespace quadcheck::oracle {
+namespace {
+
+using testing::f;
+using testing::u;
+
+struct Rng {
+  std::uint64_t s;
+  std::uint64_t next() {  // splitmix64
+    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  double uni() { return static_cast<double>(next() >> 11) * 0x1p-53; }
+  float range(double lo, double hi) { return static_cast<float>(lo + (hi - lo) * uni()); }
+  int below(int n) { return static_cast<int>(next() % static_cast<std::uint64_t>(n)); }
+  bool chance(double p) { return uni() < p; }
+  float any_bits() { return f(static_cast<std::uint32_t>(next())); }
+  float finite_bits() {
+    for (;;) {
+      const float x = any_bits();
+      if (std::isfinite(x)) return x;
+    }
+  }
+  float subnormal() { return f((static_cast<std::uint32_t>(next()) & 0x807FFFFFu) | 1u); }
+  float tiny() { return range(-1, 1) * std::ldexp(1.0F, -(10 + below(20))); }
+};
+
+using vectors::Coeffs;
+
+// (x - c)^T diag(q) (x - c) + off-diagonal terms - k, in float.
+Coeffs shape(Rng& r, std::array<float, 3> c, std::array<float, 3> q, float k, bool offdiag) {
+  Coeffs s{};
+  s[0] = q[0], s[4] = q[1], s[7] = q[2];
+  if (offdiag) s[1] = r.range(-0.3, 0.3), s[2] = r.range(-0.3, 0.3), s[5] = r.range(-0.3, 0.3);
+  s[3] = -q[0] * c[0], s[6] = -q[1] * c[1], s[8] = -q[2] * c[2];
+  s[9] = q[0] * c[0] * c[0] + q[1] * c[1] * c[1] + q[2] * c[2] * c[2] - k;
+  return s;
+}
+
+std::array<float, 3> point(Rng& r, double s) { return {r.range(-s, s), r.range(-s, s), r.range(-s, s)}; }
+
+Coeffs typical_quadric(Rng& r, std::array<float, 3>* centre) {
+  const auto c = point(r, 10);
+  *centre = c;
+  const float rad = r.range(0.2, 4);
+  switch (r.below(7)) {
+    case 0: return shape(r, c, {1, 1, 1}, rad * rad, false);                       // sphere
+    case 1: return shape(r, c, {r.range(0.1, 3), r.range(0.1, 3), r.range(0.1, 3)}, rad, r.chance(0.5));  // ellipsoid
+    case 2: return shape(r, c, {1, 1, 0}, rad * rad, false);                       // cylinder
+    case 3: return shape(r, c, {1, 1, -1}, 0, false);                              // cone
+    case 4: return shape(r, c, {1, 1, -1}, r.chance(0.5) ? rad : -rad, false);     // hyperboloids
+    case 5: {                                                                      // plane (A == 0)
+      Coeffs s{};
+      s[3] = r.range(-1, 1), s[6] = r.range(-1, 1), s[8] = r.range(-1, 1), s[9] = r.range(-10, 10);
+      return s;
+    }
+    default: {  // paraboloid x^2 + y^2 - z
+      Coeffs s = shape(r, c, {1, 1, 0}, 0, false);
+      s[8] = -0.5F;
+      return s;
+    }
+  }
+}
+
+vectors::Vector generate(Rng& r) {
+  vectors::Vector v;
+  const int kind = r.below(10);
+  const int n = 1 + r.below(kind == 0 ? 4 : 2);
+  std::array<float, 3> centre{};
+  for (int i = 0; i < n; ++i) v.quads.push_back(typical_quadric(r, &centre));
+  v.ray.origin = point(r, 20);
+  for (std::size_t k = 0; k < 3; ++k) v.ray.direction[k] = centre[k] - v.ray.origin[k] + r.range(-1, 1);
+  auto& d = v.ray.direction;
+  auto& o = v.ray.origin;
+  switch (kind) {
+    case 0: break;  // typical scene
+    case 1: {       // random bit patterns (finite mostly)
+      for (auto& w : o) w = r.chance(0.9) ? r.finite_bits() : r.any_bits();
+      for (auto& w : d) w = r.chance(0.9) ? r.finite_bits() : r.any_bits();
+      for (auto& q : v.quads)
+        for (auto& w : q) w = r.chance(0.5) ? 0.0F : (r.chance(0.98) ? r.finite_bits() : r.any_bits());
+      break;
+    }
+    case 2: {  // A near zero: a cone and a direction near its asymptotic cone
+      const auto c = point(r, 5);
+      v.quads[0] = shape(r, c, {1, 1, -1}, r.range(-1, 1), false);
+      const double th = r.uni() * 6.283;
+      d = {static_cast<float>(std::cos(th)), static_cast<float>(std::sin(th)), static_cast<float>(1 + r.tiny())};
+      if (r.chance(0.5)) d[2] = std::nextafter(1.0F, r.chance(0.5) ? 2.0F : 0.0F);
+      break;
+    }
+    case 3: {  // disc near zero: a ray grazing a sphere
+      const auto c = point(r, 5);
+      const float rad = r.range(0.5, 3);
+      v.quads[0] = shape(r, c, {1, 1, 1}, rad * rad, false);
+      d = {1, 0, 0};
+      const float off = static_cast<float>(rad * (1 + r.tiny()));
+      o = {c[0] - r.range(2, 20), c[1] + off, c[2]};
+      if (r.chance(0.3)) o[1] = c[1] + rad;
+      break;
+    }
+    case 4: {  // a root near eps: origin about eps before the surface
+      const auto c = point(r, 5);
+      const float rad = r.range(0.5, 3);
+      v.quads[0] = shape(r, c, {1, 1, 1}, rad * rad, false);
+      if (r.chance(0.3)) v.quads[0] = shape(r, c, {-1, -1, -1}, -rad * rad, false);
+      d = {1, 0, 0};
+      const double t = 0.0008 * (1 + r.tiny());
+      o = {static_cast<float>(c[0] - rad - (r.chance(0.5) ? t : -t)), c[1], c[2]};
+      if (r.chance(0.5)) o[0] = static_cast<float>(c[0] + rad - t);  // inside, far side near eps
+      break;
+    }
+    case 5: {  // huge exponent spans
+      for (auto& q : v.quads) {
+        const int k = -140 + r.below(240);
+        for (auto& w : q) w = std::ldexp(w, k);
+      }
+      const int m = -60 + r.below(120);
+      for (auto& w : d) w = std::ldexp(w, m);
+      if (r.chance(0.5)) {
+        const int p = -60 + r.below(120);
+        for (auto& w : o) w = std::ldexp(w, p);
+      }
+      break;
+    }
+    case 6: {  // subnormals
+      for (auto& q : v.quads)
+        for (auto& w : q)
+          if (r.chance(0.3)) w = r.subnormal();
+      for (auto& w : d)
+        if (r.chance(0.3)) w = r.subnormal();
+      for (auto& w : o)
+        if (r.chance(0.3)) w = r.subnormal();
+      break;
+    }
+    case 7: {  // duplicates, negations: ties and A < 0
+      const Coeffs q = v.quads[0];
+      Coeffs neg = q;
+      for (auto& w : neg) w = -w;
+      v.quads.push_back(r.chance(0.5) ? q : neg);
+      if (r.chance(0.5)) v.quads.insert(v.quads.begin(), neg);
+      break;
+    }
+    case 8: {  // non-finite sprinkle
+      float* words[] = {&o[0], &d[1], &v.quads[0][static_cast<std::size_t>(r.below(10))]};
+      const float specials[] = {INFINITY, -INFINITY, NAN, f(0x7F800001u)};
+      *words[r.below(3)] = specials[r.below(4)];
+      break;
+    }
+    default: {  // near-cap hits and axis-aligned exact geometry
+      if (r.chance(0.5)) {
+        Coeffs s{};
+        s[0] = 1;
+        s[9] = -f(u(1.0e12F) + static_cast<std::uint32_t>(r.below(64)) - 32u);
+        v.quads[0] = s;
+        o = {0, 0, 0};
+        d = {1, 0, 0};
+      } else {
+        for (auto& w : o) w = std::round(w);
+        d = {1, 0, 0};
+      }
+      break;
+    }
+  }
+  v.num_quads = static_cast<std::int32_t>(v.quads.size());
+  return v;
+}
+
+bool same_ref(const Reference& a, const Reference& b) {
+  if (a.defined != b.defined || a.index != b.index || a.candidate != b.candidate ||
+      a.normal_defined != b.normal_defined)
+    return false;
+  for (std::size_t k = 0; k < 8; ++k)
+    if (u(a.words[k]) != u(b.words[k])) return false;
+  return true;
+}
+
+bool same_quad(const QuadInfo& a, const QuadInfo& b) {
+  return a.sign_a == b.sign_a && a.sign_disc == b.sign_disc && a.smaller_vs_eps == b.smaller_vs_eps &&
+         a.larger_vs_eps == b.larger_vs_eps && a.sign_b == b.sign_b && a.sign_c == b.sign_c &&
+         a.linear_vs_eps == b.linear_vs_eps && a.exact_branch == b.exact_branch &&
+         a.kernel_candidate == b.kernel_candidate && a.truth_candidate == b.truth_candidate &&
+         a.geometry == b.geometry && a.ray_in_surface == b.ray_in_surface;
+}
+
+void dump(const vectors::Vector& v, const char* what) {
+  std::fprintf(stderr, "MISMATCH (%s): ray", what);
+  for (float w : v.ray.origin) std::fprintf(stderr, " %08x", u(w));
+  for (float w : v.ray.direction) std::fprintf(stderr, " %08x", u(w));
+  for (const auto& q : v.quads) {
+    std::fprintf(stderr, " | q");
+    for (float w : q) std::fprintf(stderr, " %08x", u(w));
+  }
+  std::fprintf(stderr, "\n");
+}
+
+TEST(Agreement, FilterMatchesExactOnAMillionVectors) {
+  const char* scale_env = std::getenv("QUADCHECK_SCALE");
+  const double scale = scale_env ? std::atof(scale_env) : 1.0;
+  const char* seed_env = std::getenv("QUADCHECK_SEED");
+  const std::uint64_t seed = seed_env ? std::strtoull(seed_env, nullptr, 0) : 20240611u;
+  const std::uint64_t total = static_cast<std::uint64_t>(1'000'000 * scale);
+  constexpr int kThreads = 2;
+  std::atomic<std::uint64_t> mismatches{0}, unexplained{0}, judged{0}, fast_quads{0}, exact_quads{0};
+  std::array<std::atomic<std::uint64_t>, kClassCount> class_counts{};
+  std::mutex print;
+  reset_counters();
+  const auto t0 = std::chrono::steady_clock::now();
+  auto work = [&](int tid) {
+    Rng r{seed * 0x100000001B3ull + static_cast<std::uint64_t>(tid)};
+    Options fast, exact;
+    exact.force_exact = true;
+    for (std::uint64_t i = static_cast<std::uint64_t>(tid); i < total; i += kThreads) {
+      const vectors::Vector v = generate(r);
+      const Analysis a = analyze(v, fast);
+      const Analysis b = analyze(v, exact);
+      bool ok = a.domain == b.domain && same_ref(a.exact_kernel, b.exact_kernel) &&
+                same_ref(a.geometric, b.geometric) && a.quads.size() == b.quads.size();
+      for (std::size_t x = 0; ok && x < a.quads.size(); ++x) ok = same_quad(a.quads[x], b.quads[x]);
+      for (const auto& q : a.quads) (q.exact_path ? exact_quads : fast_quads).fetch_add(1);
+      if (!ok && mismatches.fetch_add(1) < 10) {
+        std::lock_guard<std::mutex> g(print);
+        dump(v, "filter vs exact");
+      }
+      // The judge on the core model's words: every 8th vector.
+      if (i % 8 == 0) {
+        const Judgement j = judge(v, testing::model_result(v), fast);
+        judged.fetch_add(1);
+        class_counts[static_cast<std::size_t>(j.cls)].fetch_add(1);
+        if (j.cls == Class::kUnexplained && unexplained.fetch_add(1) < 10) {
+          std::lock_guard<std::mutex> g(print);
+          dump(v, j.explanation.c_str());
+        }
+      }
+    }
+  };
+  std::vector<std::thread> th;
+  for (int t = 0; t < kThreads; ++t) th.emplace_back(work, t);
+  for (auto& t : th) t.join();
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const Counters c = counters();
+  std::printf("vectors %llu in %.1f s (2 threads), judged %llu\n", static_cast<unsigned long long>(total), secs,
+              static_cast<unsigned long long>(judged.load()));
+  std::printf("counters (both runs): quads fast %llu exact %llu | compares fast %llu exact %llu | outputs fast %llu exact %llu "
+              "| midpoints exact %llu\n",
+              static_cast<unsigned long long>(c.quads_fast), static_cast<unsigned long long>(c.quads_exact),
+              static_cast<unsigned long long>(c.compares_fast), static_cast<unsigned long long>(c.compares_exact),
+              static_cast<unsigned long long>(c.outputs_fast), static_cast<unsigned long long>(c.outputs_exact),
+              static_cast<unsigned long long>(c.midpoints_exact));
+  for (std::size_t k = 0; k < kClassCount; ++k)
+    if (class_counts[k].load() != 0)
+      std::printf("  %-32s %llu\n", class_name(static_cast<Class>(k)),
+                  static_cast<unsigned long long>(class_counts[k].load()));
+  EXPECT_EQ(mismatches.load(), 0u);
+  EXPECT_EQ(unexplained.load(), 0u);
+  std::printf("default path: quadrics decided by the filter %llu, by exact arithmetic %llu (%.3f%%)\n",
+              static_cast<unsigned long long>(fast_quads.load()), static_cast<unsigned long long>(exact_quads.load()),
+              100.0 * static_cast<double>(exact_quads.load()) /
+                  static_cast<double>(fast_quads.load() + exact_quads.load() + 1));
+  EXPECT_GT(exact_quads.load(), 0u);  // the adversarial vectors reach the exact path
+  EXPECT_GT(fast_quads.load(), exact_quads.load());
+}
+
+}  // namespace
+}  // namespace quadcheck::oracle

@@ -1,0 +1,509 @@
+// quadcheck vectors: parsing vector, result and header lines.
+//
+// Vector lines go through nlohmann's SAX interface straight into the Vector
+// (no DOM, buffers reused): they are the big ones. Result and header lines are
+// small and go through the DOM.
+#include <array>
+#include <bit>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "parse_impl.hpp"
+
+namespace quadcheck::vectors::detail {
+namespace {
+
+using json = nlohmann::json;
+
+std::string strip_json_prefix(const std::string& what) {
+  // "[json.exception.parse_error.101] parse error at line 1, column 7: ..."
+  std::string s = what;
+  if (const auto p = s.find("] "); s.rfind("[json.exception.", 0) == 0 && p != std::string::npos)
+    s.erase(0, p + 2);
+  if (s.rfind("parse error at line 1, ", 0) == 0) s.erase(0, 23);
+  return s;
+}
+
+LineError syntax_error(const std::string& what) {
+  return {true, "malformed JSON: " + strip_json_prefix(what)};
+}
+
+const char* json_type(const json& j) {
+  switch (j.type()) {
+    case json::value_t::null: return "null";
+    case json::value_t::boolean: return "a boolean";
+    case json::value_t::string: return "a string";
+    case json::value_t::array: return "an array";
+    case json::value_t::object: return "an object";
+    case json::value_t::binary: return "binary";
+    case json::value_t::discarded: return "nothing";
+    default: return "a number";
+  }
+}
+
+// Decimal text of a JSON number to the nearest binary32. nullopt when the
+// value is beyond the float range (rounds to infinity).
+std::optional<float> decimal_to_float(const std::string& s, double approx) {
+  float f = 0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), f);
+  if (r.ec == std::errc{} && r.ptr == s.data() + s.size()) return f;
+  if (r.ec == std::errc::result_out_of_range && std::fabs(approx) < 1.0) {
+    // Underflow: the nearest float is a zero of the number's sign.
+    return (!s.empty() && s[0] == '-') ? -0.0F : 0.0F;
+  }
+  return std::nullopt;
+}
+
+constexpr const char* kFloatWhat = "a float (a number or \"0x\" + 8 hex digits)";
+
+// ---- The vector SAX handler -------------------------------------------------
+
+enum class Field : std::uint8_t { kNone, kId, kNumQuads, kRay, kQuads, kOutInit };
+
+constexpr const char* field_name(Field f) {
+  switch (f) {
+    case Field::kId: return "id";
+    case Field::kNumQuads: return "num_quads";
+    case Field::kRay: return "ray";
+    case Field::kQuads: return "quads";
+    case Field::kOutInit: return "out_init";
+    case Field::kNone: break;
+  }
+  return "";
+}
+
+class VectorSax {
+ public:
+  using number_integer_t = json::number_integer_t;
+  using number_unsigned_t = json::number_unsigned_t;
+  using number_float_t = json::number_float_t;
+  using string_t = json::string_t;
+  using binary_t = json::binary_t;
+
+  explicit VectorSax(Vector& v) : v_(v) {
+    v_.id.clear();
+    v_.num_quads = 0;
+    v_.quads.clear();
+    v_.out_init.fill(0.0F);
+  }
+
+  bool null() { return scalar("null"); }
+  bool boolean(bool b) { return scalar(b ? "true" : "false"); }
+  bool number_integer(number_integer_t x) {
+    if (depth_ == 1 && field_ == Field::kNumQuads) return set_count(x);
+    if (depth_ >= 2 && float_context()) return put(static_cast<float>(x));
+    return scalar("a number");
+  }
+  bool number_unsigned(number_unsigned_t x) {
+    if (depth_ == 1 && field_ == Field::kNumQuads) {
+      if (x > static_cast<number_unsigned_t>(std::numeric_limits<std::int32_t>::max()))
+        return fail("\"num_quads\" must be an integer in the int32 range");
+      return set_count(static_cast<number_integer_t>(x));
+    }
+    if (depth_ >= 2 && float_context()) return put(static_cast<float>(x));
+    return scalar("a number");
+  }
+  bool number_float(number_float_t x, const string_t& s) {
+    if (depth_ >= 2 && float_context()) {
+      const auto f = decimal_to_float(s, x);
+      if (!f) return fail(where() + ": number " + s + " is beyond the float range");
+      return put(*f);
+    }
+    if (depth_ == 1 && field_ == Field::kNumQuads)
+      return fail("\"num_quads\" must be an integer in the int32 range, got " + s);
+    return scalar("a number");
+  }
+  bool string(string_t& s) {
+    if (depth_ == 1 && field_ == Field::kId) {
+      if (s.empty()) return fail("\"id\" must be a non-empty string");
+      v_.id = std::move(s);
+      return true;
+    }
+    if (depth_ >= 2 && float_context()) {
+      const auto u = parse_bits(s);
+      if (!u)
+        return fail(where() + ": bad float string " + json_quoted(s) +
+                    ": need \"0x\" and exactly 8 hex digits");
+      return put(core::from_bits(*u));
+    }
+    return scalar("a string");
+  }
+  bool binary(binary_t&) { return scalar("binary"); }
+
+  bool start_object(std::size_t) {
+    if (depth_ == 0) {
+      depth_ = 1;
+      return true;
+    }
+    return scalar("an object");
+  }
+  bool key(string_t& k) {
+    Field f = Field::kNone;
+    if (k == "id") f = Field::kId;
+    else if (k == "num_quads") f = Field::kNumQuads;
+    else if (k == "ray") f = Field::kRay;
+    else if (k == "quads") f = Field::kQuads;
+    else if (k == "out_init") f = Field::kOutInit;
+    else if (k == "quadcheck") return fail("a provenance header (\"quadcheck\") is allowed only on line 1");
+    else return fail("unknown key " + json_quoted(k));
+    const unsigned bit = 1u << static_cast<unsigned>(f);
+    if (seen_ & bit) return fail("key " + json_quoted(k) + " given twice");
+    seen_ |= bit;
+    field_ = f;
+    return true;
+  }
+  bool end_object() {
+    depth_ = 0;
+    return true;
+  }
+  bool start_array(std::size_t) {
+    if (depth_ == 1) {
+      switch (field_) {
+        case Field::kRay: begin(ray_.data(), 6); break;
+        case Field::kOutInit: begin(v_.out_init.data(), 8); break;
+        case Field::kQuads: break;
+        default: return scalar("an array");
+      }
+      depth_ = 2;
+      return true;
+    }
+    if (depth_ == 2 && field_ == Field::kQuads) {
+      v_.quads.emplace_back();
+      begin(v_.quads.back().data(), 10);
+      depth_ = 3;
+      return true;
+    }
+    return scalar("an array");
+  }
+  bool end_array() {
+    if (depth_ == 3 || field_ != Field::kQuads) {
+      if (idx_ != want_) return fail(container() + " has " + std::to_string(idx_) + " values, needs " +
+                                     std::to_string(want_));
+    }
+    --depth_;
+    return true;
+  }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& ex) {
+    if (ex.id == 406 && depth_ >= 2 && float_context()) {
+      // nlohmann: a number beyond the double range.
+      error_ = {false, where() + ": number is beyond the float range (" + strip_json_prefix(ex.what()) + ")"};
+    } else {
+      error_ = syntax_error(ex.what());
+    }
+    return false;
+  }
+
+  // After a successful parse: the cross-field checks.
+  bool finish() {
+    for (Field f : {Field::kId, Field::kNumQuads, Field::kRay, Field::kQuads})
+      if (!(seen_ & (1u << static_cast<unsigned>(f))))
+        return fail(std::string("missing key \"") + field_name(f) + "\"");
+    for (std::size_t k = 0; k < 3; ++k) {
+      v_.ray.origin[k] = ray_[k];
+      v_.ray.direction[k] = ray_[3 + k];
+    }
+    const std::size_t n = v_.quads.size();
+    if (v_.num_quads < 0) {
+      if (n != 0)
+        return fail("num_quads is " + std::to_string(v_.num_quads) + " but \"quads\" has " + entries(n) +
+                    " (a negative count needs an empty list)");
+    } else if (static_cast<std::size_t>(v_.num_quads) != n) {
+      return fail("num_quads is " + std::to_string(v_.num_quads) + " but \"quads\" has " + entries(n));
+    }
+    return true;
+  }
+
+  const std::optional<LineError>& error() const { return error_; }
+
+ private:
+  static std::string entries(std::size_t n) { return std::to_string(n) + (n == 1 ? " entry" : " entries"); }
+
+  bool float_context() const {
+    return field_ == Field::kRay || field_ == Field::kOutInit ||
+           (field_ == Field::kQuads && depth_ == 3);
+  }
+  void begin(float* target, std::size_t want) {
+    target_ = target;
+    want_ = want;
+    idx_ = 0;
+  }
+  bool put(float f) {
+    if (idx_ >= want_)
+      return fail(container() + " has more than " + std::to_string(want_) + " values");
+    target_[idx_++] = f;
+    return true;
+  }
+  bool set_count(number_integer_t x) {
+    if (x < std::numeric_limits<std::int32_t>::min() || x > std::numeric_limits<std::int32_t>::max())
+      return fail("\"num_quads\" must be an integer in the int32 range");
+    v_.num_quads = static_cast<std::int32_t>(x);
+    return true;
+  }
+  std::string container() const {
+    std::string s = std::string("\"") + field_name(field_) + "\"";
+    if (field_ == Field::kQuads) s += "[" + std::to_string(v_.quads.size() - 1) + "]";
+    return s;
+  }
+  std::string where() const { return container() + "[" + std::to_string(idx_) + "]"; }
+  // A value of the wrong type where one was expected.
+  bool scalar(const char* got) {
+    if (depth_ == 0) return fail("a vector line must be a JSON object");
+    if (depth_ == 1) {
+      switch (field_) {
+        case Field::kId: return fail(std::string("\"id\" must be a non-empty string, got ") + got);
+        case Field::kNumQuads:
+          return fail(std::string("\"num_quads\" must be an integer, got ") + got);
+        case Field::kRay: return fail(std::string("\"ray\" must be an array of 6 floats, got ") + got);
+        case Field::kQuads:
+          return fail(std::string("\"quads\" must be an array of arrays of 10 floats, got ") + got);
+        case Field::kOutInit:
+          return fail(std::string("\"out_init\" must be an array of 8 floats, got ") + got);
+        case Field::kNone: break;
+      }
+      return fail(std::string("unexpected ") + got);
+    }
+    if (depth_ == 2 && field_ == Field::kQuads)
+      return fail("\"quads\"[" + std::to_string(v_.quads.size()) + "] must be an array of 10 floats, got " + got);
+    return fail(where() + ": expected " + kFloatWhat + ", got " + got);
+  }
+  bool fail(std::string message) {
+    error_ = LineError{false, std::move(message)};
+    return false;
+  }
+
+  Vector& v_;
+  std::array<float, 6> ray_{};
+  int depth_ = 0;
+  Field field_ = Field::kNone;
+  unsigned seen_ = 0;
+  float* target_ = nullptr;
+  std::size_t want_ = 0;
+  std::size_t idx_ = 0;
+  std::optional<LineError> error_;
+};
+
+// ---- The fast path ------------------------------------------------------------
+//
+// Lines exactly as append_vector_line writes them (no whitespace, keys in
+// order, floats as bit strings, a plain id) are scanned directly, several
+// times faster than the general parser. Anything else, including every line
+// with a problem, returns false and goes through the SAX parser, which
+// accepts the same lines with the same meaning and words the errors.
+class FastScan {
+ public:
+  explicit FastScan(std::string_view s) : p_(s.data()), end_(s.data() + s.size()) {}
+
+  bool vector(Vector& v) {
+    if (!lit("{\"id\":\"")) return false;
+    const char* id = p_;
+    while (p_ < end_ && *p_ != '"') {
+      const auto u = static_cast<unsigned char>(*p_);
+      if (u < 0x20 || u > 0x7E || *p_ == '\\') return false;
+      ++p_;
+    }
+    if (p_ == id || p_ == end_) return false;
+    v.id.assign(id, p_);
+    ++p_;
+    std::int64_t n = 0;
+    if (!lit(",\"num_quads\":") || !integer(n)) return false;
+    v.num_quads = static_cast<std::int32_t>(n);
+    float ray[6];
+    if (!lit(",\"ray\":") || !floats(ray, 6)) return false;
+    for (std::size_t k = 0; k < 3; ++k) {
+      v.ray.origin[k] = ray[k];
+      v.ray.direction[k] = ray[3 + k];
+    }
+    if (!lit(",\"quads\":[")) return false;
+    v.quads.clear();
+    if (!lit("]")) {
+      for (;;) {
+        v.quads.emplace_back();
+        if (!floats(v.quads.back().data(), 10)) return false;
+        if (lit("]")) break;
+        if (!lit(",")) return false;
+      }
+    }
+    if (!lit(",\"out_init\":") || !floats(v.out_init.data(), 8) || !lit("}") || p_ != end_) return false;
+    const std::size_t q = v.quads.size();
+    return v.num_quads < 0 ? q == 0 : static_cast<std::size_t>(v.num_quads) == q;
+  }
+
+ private:
+  bool lit(std::string_view l) {
+    if (static_cast<std::size_t>(end_ - p_) < l.size() || std::string_view(p_, l.size()) != l) return false;
+    p_ += l.size();
+    return true;
+  }
+  // A JSON integer in the int32 range: -?(0|[1-9][0-9]*).
+  bool integer(std::int64_t& out) {
+    const bool neg = lit("-");
+    if (p_ == end_ || *p_ < '0' || *p_ > '9') return false;
+    if (*p_ == '0' && p_ + 1 < end_ && p_[1] >= '0' && p_[1] <= '9') return false;
+    std::int64_t x = 0;
+    int digits = 0;
+    while (p_ < end_ && *p_ >= '0' && *p_ <= '9') {
+      if (++digits > 10) return false;
+      x = x * 10 + (*p_++ - '0');
+    }
+    if (neg) x = -x;
+    if (x < std::numeric_limits<std::int32_t>::min() || x > std::numeric_limits<std::int32_t>::max()) return false;
+    out = x;
+    return true;
+  }
+  // [H,H,...] with exactly n bit strings.
+  bool floats(float* out, std::size_t n) {
+    if (!lit("[")) return false;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (k && !lit(",")) return false;
+      if (end_ - p_ < static_cast<std::ptrdiff_t>(kBitsTextSize + 2) || *p_ != '"' || p_[kBitsTextSize + 1] != '"')
+        return false;
+      const auto u = parse_bits(std::string_view(p_ + 1, kBitsTextSize));
+      if (!u) return false;
+      out[k] = core::from_bits(*u);
+      p_ += kBitsTextSize + 2;
+    }
+    return lit("]");
+  }
+
+  const char* p_;
+  const char* end_;
+};
+
+// ---- DOM helpers for results and headers -------------------------------------
+
+std::optional<LineError> dom_parse(std::string_view text, json& j) {
+  try {
+    j = json::parse(text.begin(), text.end());
+  } catch (const json::exception& e) {
+    return syntax_error(e.what());
+  }
+  return std::nullopt;
+}
+
+LineError semantic(std::string m) { return {false, std::move(m)}; }
+
+std::optional<core::Status> status_from_name(std::string_view s) {
+  for (auto st : {core::Status::kOk, core::Status::kCountNegative, core::Status::kCountTooLarge,
+                  core::Status::kCoeffsMissing})
+    if (s == core::status_name(st)) return st;
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::string json_quoted(std::string_view s) {
+  return json(std::string(s)).dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+std::optional<LineError> parse_vector(std::string_view text, Vector& out) {
+  out.out_init.fill(0.0F);
+  if (FastScan(text).vector(out)) return std::nullopt;
+  VectorSax sax(out);
+  const bool ok = json::sax_parse(text.begin(), text.end(), &sax, json::input_format_t::json, true);
+  if (!ok) {
+    if (sax.error()) return sax.error();
+    return LineError{true, "malformed JSON"};
+  }
+  if (!sax.finish()) return sax.error();
+  return std::nullopt;
+}
+
+std::optional<LineError> parse_result(std::string_view text, Result& out) {
+  json j;
+  if (auto e = dom_parse(text, j)) return e;
+  if (!j.is_object()) return semantic("a result line must be a JSON object");
+  if (j.contains("quadcheck"))
+    return semantic("a provenance header (\"quadcheck\") is allowed only on line 1");
+  auto get_string = [&](const char* key, bool non_empty, std::string& dst) -> std::optional<LineError> {
+    const auto it = j.find(key);
+    if (it == j.end()) return semantic(std::string("missing key \"") + key + "\"");
+    if (!it->is_string() || (non_empty && it->get_ref<const std::string&>().empty()))
+      return semantic(std::string("\"") + key + "\" must be a " + (non_empty ? "non-empty " : "") +
+                      "string, got " + (it->is_string() ? "an empty string" : json_type(*it)));
+    dst = it->get<std::string>();
+    return std::nullopt;
+  };
+  if (auto e = get_string("id", true, out.id)) return e;
+  const auto w = j.find("words");
+  if (w == j.end()) return semantic("missing key \"words\"");
+  if (!w->is_array()) return semantic(std::string("\"words\" must be an array of 8 bit-pattern strings, got ") + json_type(*w));
+  if (w->size() != out.words.size())
+    return semantic("\"words\" has " + std::to_string(w->size()) + " values, needs 8");
+  for (std::size_t k = 0; k < out.words.size(); ++k) {
+    const auto& x = (*w)[k];
+    std::optional<std::uint32_t> u;
+    if (x.is_string()) u = parse_bits(x.get_ref<const std::string&>());
+    if (!u)
+      return semantic("\"words\"[" + std::to_string(k) + "]: need \"0x\" and exactly 8 hex digits, got " +
+                      (x.is_string() ? json_quoted(x.get_ref<const std::string&>()) : std::string(json_type(x))));
+    out.words[k] = core::from_bits(*u);
+  }
+  std::string status;
+  if (auto e = get_string("status", true, status)) return e;
+  const auto st = status_from_name(status);
+  if (!st) return semantic("unknown status " + json_quoted(status));
+  out.status = *st;
+  if (auto e = get_string("backend", true, out.backend)) return e;
+  if (auto e = get_string("profile", false, out.profile)) return e;
+  return std::nullopt;
+}
+
+bool looks_like_header(std::string_view text) {
+  auto skip = [&](std::size_t p) {
+    while (p < text.size() && (text[p] == ' ' || text[p] == '\t' || text[p] == '\r')) ++p;
+    return p;
+  };
+  std::size_t p = skip(0);
+  if (p >= text.size() || text[p] != '{') return false;
+  p = skip(p + 1);
+  return text.substr(p).starts_with("\"quadcheck\"");
+}
+
+std::optional<LineError> parse_header(std::string_view text, Provenance& out) {
+  json j;
+  if (auto e = dom_parse(text, j)) return e;
+  const std::string bad = "bad provenance header: ";
+  if (!j.is_object() || j.size() != 1 || !j.contains("quadcheck") || !j["quadcheck"].is_object())
+    return semantic(bad + "must be {\"quadcheck\": {...}} alone");
+  const json& h = j["quadcheck"];
+  out = Provenance{};
+  const auto kind = h.find("kind");
+  if (kind == h.end() || !kind->is_string()) return semantic(bad + "\"kind\" must be a string");
+  out.kind = kind->get<std::string>();
+  for (auto [key, dst] : {std::pair{"generator", &out.generator}, std::pair{"tool_version", &out.tool_version},
+                          std::pair{"date", &out.date}}) {
+    const auto it = h.find(key);
+    if (it == h.end()) continue;
+    if (!it->is_string()) return semantic(bad + "\"" + key + "\" must be a string");
+    *dst = it->get<std::string>();
+  }
+  if (const auto it = h.find("seed"); it != h.end()) {
+    if (!it->is_number_unsigned()) return semantic(bad + "\"seed\" must be an unsigned integer");
+    out.seed = it->get<std::uint64_t>();
+  }
+  out.params = "{}";
+  if (const auto it = h.find("params"); it != h.end()) {
+    if (!it->is_object()) return semantic(bad + "\"params\" must be an object");
+    out.params = it->dump();
+  }
+  return std::nullopt;
+}
+
+}  // namespace quadcheck::vectors::detail
+
+namespace quadcheck::vectors {
+
+void parse_vector_line(std::string_view text, Vector& out, const std::string& file, std::size_t line) {
+  if (auto e = detail::parse_vector(text, out)) throw InputError(file, line, e->message);
+}
+
+void parse_result_line(std::string_view text, Result& out, const std::string& file, std::size_t line) {
+  if (auto e = detail::parse_result(text, out)) throw InputError(file, line, e->message);
+}
+
+}  // namespace quadcheck::vectors

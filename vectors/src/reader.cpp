@@ -1,0 +1,122 @@
+// quadcheck vectors: the streaming readers.
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <string>
+
+#include "parse_impl.hpp"
+#include "quadcheck/vectors/io.hpp"
+
+namespace quadcheck::vectors {
+namespace {
+
+constexpr std::size_t kStreamBuffer = std::size_t{1} << 20;
+
+bool is_blank(std::string_view s) {
+  for (const char ch : s)
+    if (ch != ' ' && ch != '\t' && ch != '\r') return false;
+  return true;
+}
+
+}  // namespace
+
+LineReader::LineReader(std::string path, std::string kind)
+    : path_(std::move(path)), kind_(std::move(kind)), stream_buf_(new char[kStreamBuffer]) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path_, ec)) throw InputError(path_, 0, "cannot open: is a directory");
+  in_.rdbuf()->pubsetbuf(stream_buf_.get(), static_cast<std::streamsize>(kStreamBuffer));
+  errno = 0;
+  in_.open(path_, std::ios::in | std::ios::binary);
+  if (!in_.is_open()) {
+    const int err = errno;
+    throw InputError(path_, 0, std::string("cannot open: ") + (err ? std::strerror(err) : "unknown error"));
+  }
+  const auto size = std::filesystem::file_size(path_, ec);
+  file_size_ = ec ? 0 : static_cast<std::uint64_t>(size);
+  read_header();
+}
+
+void LineReader::fail(const std::string& message) const { throw InputError(path_, line_no_, message); }
+
+bool LineReader::read_raw_line() {
+  if (!std::getline(in_, buf_)) {
+    if (in_.bad()) {
+      line_no_ = raw_line_ + 1;
+      fail("read error");
+    }
+    return false;
+  }
+  ++raw_line_;
+  unterminated_ = in_.eof();
+  bytes_read_ += buf_.size() + (unterminated_ ? 0 : 1);
+  if (!buf_.empty() && buf_.back() == '\r') buf_.pop_back();
+  return true;
+}
+
+void LineReader::read_header() {
+  if (!read_raw_line()) return;
+  if (!detail::looks_like_header(buf_)) {
+    pending_ = true;
+    return;
+  }
+  line_no_ = raw_line_;
+  Provenance p;
+  if (auto e = detail::parse_header(buf_, p)) {
+    if (e->syntax && unterminated_) fail("truncated last line (no newline at end of file): " + e->message);
+    fail(e->message);
+  }
+  if (p.kind != kind_)
+    fail("this is a file of " + detail::json_quoted(p.kind) + ", expected \"" + kind_ + "\"");
+  provenance_ = std::move(p);
+}
+
+bool LineReader::next_line(std::string_view& text) {
+  for (;;) {
+    if (pending_) {
+      pending_ = false;
+    } else if (!read_raw_line()) {
+      if (count_ == 0) {
+        line_no_ = raw_line_ == 0 ? 1 : raw_line_;
+        fail(raw_line_ == 0 ? "no " + kind_ + " in file (it is empty)" : "no " + kind_ + " in file");
+      }
+      return false;
+    }
+    if (is_blank(buf_)) continue;
+    line_no_ = raw_line_;
+    text = buf_;
+    return true;
+  }
+}
+
+void LineReader::check_id(const std::string& id) {
+  const auto [it, inserted] = ids_.try_emplace(id, line_no_);
+  if (!inserted)
+    fail("duplicate id " + detail::json_quoted(id) + " (first on line " + std::to_string(it->second) + ")");
+  ++count_;
+}
+
+bool VectorReader::next(Vector& v) {
+  std::string_view text;
+  if (!next_line(text)) return false;
+  if (auto e = detail::parse_vector(text, v)) {
+    if (e->syntax && last_line_unterminated())
+      fail("truncated last line (no newline at end of file): " + e->message);
+    fail(e->message);
+  }
+  check_id(v.id);
+  return true;
+}
+
+bool ResultReader::next(Result& r) {
+  std::string_view text;
+  if (!next_line(text)) return false;
+  if (auto e = detail::parse_result(text, r)) {
+    if (e->syntax && last_line_unterminated())
+      fail("truncated last line (no newline at end of file): " + e->message);
+    fail(e->message);
+  }
+  check_id(r.id);
+  return true;
+}
+
+}  // namespace quadcheck::vectors
