@@ -22,6 +22,7 @@ add_subdirectory(core)
 add_subdirectory(vectors)
 add_subdirectory(oracle)
 add_subdirectory(hw)
+add_subdirectory(reports)
 add_subdirectory(cli)
 
 if(QUADCHECK_BUILD_TESTS)

@@ -1,0 +1,119 @@
+// quadcheck campaign: the main job. Generates the default vector set (or takes
+// one), evaluates it on the core model under every preset profile, writes one
+// result file per profile and a summary, and prints the summary: hits,
+// misses, branches taken, and where the profiles disagree.
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "progress.hpp"
+#include "quadcheck/core/kernel.hpp"
+#include "quadcheck/core/profile.hpp"
+#include "quadcheck/reports/profiles.hpp"
+#include "quadcheck/vectors/generate.hpp"
+#include "quadcheck/vectors/io.hpp"
+
+namespace quadcheck::cli {
+namespace {
+
+namespace qv = quadcheck::vectors;
+namespace fs = std::filesystem;
+
+struct CampaignArgs {
+  std::string out_dir = "out/campaign";
+  std::string in;  // empty: generate the default set
+  std::uint64_t seed = 1;
+};
+
+// Writes the default family's vectors to `path`.
+void generate_default(const std::string& path, std::uint64_t seed) {
+  const qv::Family& fam = qv::families().front();
+  qv::GenOptions opt;
+  opt.seed = seed;
+  qv::VectorWriter w(path, qv::make_provenance("vectors", std::string(fam.name), seed, fam.params_json(opt)));
+  fam.generate(opt, [&](const qv::Vector& v) { w.write(v); });
+  w.commit();
+}
+
+int run_campaign(const CampaignArgs& a) {
+  std::error_code ec;
+  fs::create_directories(a.out_dir, ec);
+  if (ec) throw std::runtime_error(a.out_dir + ": cannot create the output folder: " + ec.message());
+
+  std::string vectors_path = a.in;
+  if (vectors_path.empty()) {
+    vectors_path = (fs::path(a.out_dir) / "vectors.jsonl").string();
+    generate_default(vectors_path, a.seed);
+  }
+
+  std::vector<std::string> names;
+  std::vector<core::Profile> profiles;
+  for (const auto& p : core::kPresets) {
+    names.emplace_back(p.name);
+    profiles.push_back(p.profile);
+  }
+
+  qv::VectorReader reader(vectors_path);
+  std::vector<std::unique_ptr<qv::ResultWriter>> writers;
+  for (std::size_t k = 0; k < profiles.size(); ++k) {
+    nlohmann::ordered_json params{{"input", vectors_path}, {"backend", "core"}, {"profile", names[k]},
+                                  {"profile_spec", core::to_spec(profiles[k])}};
+    writers.push_back(std::make_unique<qv::ResultWriter>(
+        (fs::path(a.out_dir) / ("results-" + names[k] + ".jsonl")).string(),
+        qv::make_provenance("results", "quadcheck campaign", a.seed, params.dump())));
+  }
+
+  reports::ProfileComparison cmp(names);
+  std::vector<core::Output> outs(profiles.size());
+  std::vector<core::Trace> traces(profiles.size());
+  Progress progress("campaign", "vectors");
+  qv::Vector v;
+  qv::Result r;
+  r.backend = "core";
+  while (reader.next(v)) {
+    r.id = v.id;
+    for (std::size_t k = 0; k < profiles.size(); ++k) {
+      traces[k] = core::Trace{};
+      outs[k] = core::evaluate(v.input(), profiles[k], &traces[k]);
+      r.words = outs[k].words;
+      r.status = outs[k].status;
+      r.profile = names[k];
+      writers[k]->write(r);
+    }
+    cmp.add(v.id, outs, traces);
+    progress.update(reader.count());
+  }
+  progress.finish();
+  for (auto& w : writers) w->commit();
+
+  qv::AtomicWriter summary((fs::path(a.out_dir) / "summary.json").string());
+  summary.write_line(cmp.json());
+  summary.commit();
+
+  std::printf("quadcheck campaign: %llu vectors from %s, core model under %zu profiles\n\n",
+              static_cast<unsigned long long>(reader.count()), vectors_path.c_str(), profiles.size());
+  std::fputs(cmp.table().c_str(), stdout);
+  std::printf("\nResults and summary.json are in %s/\n", a.out_dir.c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_campaign(CLI::App& app) {
+  auto args = std::make_shared<CampaignArgs>();
+  auto* cmd = app.add_subcommand(
+      "campaign", "The main job: generate the default vector set, evaluate it on the core model under "
+                  "every profile, and summarise hits, misses, branches and profile disagreements");
+  cmd->add_option("--out-dir,-o", args->out_dir, "Folder for vectors.jsonl, results-PROFILE.jsonl, summary.json")
+      ->capture_default_str();
+  cmd->add_option("--in,-i", args->in, "Use this vector file instead of generating the default set");
+  cmd->add_option("--seed", args->seed, "Seed of the generated default set")->capture_default_str();
+  cmd->footer("Exit status 0 when it ran; 2 on bad input (one line FILE:LINE: what), with no result files left.");
+  cmd->callback([args] { run_job("campaign", [args] { return run_campaign(*args); }); });
+}
+
+}  // namespace quadcheck::cli
