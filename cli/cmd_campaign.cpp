@@ -1,8 +1,12 @@
 // quadcheck campaign: the main job. Generates the default vector set (or takes
 // one), evaluates it on the core model under every preset profile, writes one
 // result file per profile and a summary, and prints the summary: hits,
-// misses, branches taken, and where the profiles disagree.
+// misses, branches taken, and where the profiles disagree. Then judges each
+// profile's results against the oracle (the same job as `quadcheck judge`)
+// and prints the default profile's class table and every profile's count of
+// unexplained vectors.
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -10,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "judge_job.hpp"
 #include "progress.hpp"
 #include "quadcheck/core/kernel.hpp"
 #include "quadcheck/core/profile.hpp"
@@ -97,7 +102,34 @@ int run_campaign(const CampaignArgs& a) {
   std::printf("quadcheck campaign: %llu vectors from %s, core model under %zu profiles\n\n",
               static_cast<unsigned long long>(reader.count()), vectors_path.c_str(), profiles.size());
   std::fputs(cmp.table().c_str(), stdout);
-  std::printf("\nResults and summary.json are in %s/\n", a.out_dir.c_str());
+
+  // Judge every profile's results; the default profile's table in full.
+  std::printf("\n");
+  std::fflush(stdout);
+  std::uint64_t unexplained = 0;
+  for (std::size_t k = 0; k < profiles.size(); ++k) {
+    JudgeArgs j;
+    j.in = vectors_path;
+    j.results = (fs::path(a.out_dir) / ("results-" + names[k] + ".jsonl")).string();
+    j.out = (fs::path(a.out_dir) / ("judgements-" + names[k] + ".jsonl")).string();
+    j.print_table = k == 0;
+    run_judge(j);
+    std::fflush(stdout);
+    std::ifstream in((fs::path(a.out_dir) / ("judgements-" + names[k] + ".summary.json")).string());
+    const auto sj = nlohmann::json::parse(in);
+    unexplained += sj.at("unexplained").get<std::uint64_t>();
+    if (k == 0) std::printf("\n%-18s %10s  %s\n", "profile", "unexplained", "classes (count)");
+    std::string classes;
+    for (const auto& c : sj.at("classes"))
+      classes += c.at("class").get<std::string>() + " " + std::to_string(c.at("count").get<std::uint64_t>()) + ", ";
+    if (!classes.empty()) classes.resize(classes.size() - 2);
+    std::printf("%-18s %10llu  %s\n", names[k].c_str(),
+                static_cast<unsigned long long>(sj.at("unexplained").get<std::uint64_t>()), classes.c_str());
+  }
+  std::printf("\nResults, judgements and summaries are in %s/\n", a.out_dir.c_str());
+  if (unexplained)
+    std::fprintf(stderr, "quadcheck campaign: WARNING: %llu unexplained judgements (an oracle or core bug)\n",
+                 static_cast<unsigned long long>(unexplained));
   return kExitOk;
 }
 
@@ -107,8 +139,9 @@ void register_campaign(CLI::App& app) {
   auto args = std::make_shared<CampaignArgs>();
   auto* cmd = app.add_subcommand(
       "campaign", "The main job: generate the default vector set, evaluate it on the core model under "
-                  "every profile, and summarise hits, misses, branches and profile disagreements");
-  cmd->add_option("--out-dir,-o", args->out_dir, "Folder for vectors.jsonl, results-PROFILE.jsonl, summary.json")
+                  "every profile, summarise hits, misses, branches and profile disagreements, and judge "
+                  "each profile's results against the oracle");
+  cmd->add_option("--out-dir,-o", args->out_dir, "Folder for vectors.jsonl, results-PROFILE.jsonl, judgements-PROFILE.jsonl (+ .summary.json), summary.json")
       ->capture_default_str();
   cmd->add_option("--in,-i", args->in, "Use this vector file instead of generating the default set");
   cmd->add_option("--seed", args->seed, "Seed of the generated default set")->capture_default_str();

@@ -15,6 +15,7 @@
 #include "progress.hpp"
 #include "quadcheck/core/kernel.hpp"
 #include "quadcheck/core/profile.hpp"
+#include "quadcheck/oracle/oracle.hpp"
 #include "quadcheck/vectors/io.hpp"
 
 namespace quadcheck::cli {
@@ -46,8 +47,27 @@ EvalFn make_core(const BackendSetup& s) {
   };
 }
 
+// Reference (a), the exact-arithmetic kernel, as `words`; reference (b), the
+// geometric truth, as the `geometric` words. The profile decides eps and the
+// inverse-sqrt read of (a); the status is the core model's (it depends only on
+// num_quads and the coefficients given).
+EvalFn make_oracle(const BackendSetup& s) {
+  return [p = s.profile](const qv::Vector& v, qv::Result& out) {
+    oracle::Options opt;
+    opt.profile = p;
+    const oracle::Analysis an = oracle::analyze(v, opt);
+    out.words = an.exact_kernel.words;
+    out.geometric = an.geometric.words;
+    out.status = core::evaluate(v.input(), p).status;
+  };
+}
+
 constexpr Backend kBackends[] = {
     {"core", "the bit-exact C++ model (quadcheck::core)", true, &make_core},
+    {"oracle",
+     "the exact references (quadcheck::oracle): words = reference (a), the exact-arithmetic kernel; "
+     "\"geometric\" = reference (b), the geometric truth",
+     true, &make_oracle},
 };
 
 const Backend* find_backend(std::string_view name) {

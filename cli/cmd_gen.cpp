@@ -1,4 +1,5 @@
 // quadcheck gen: write a generated vector set.
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -14,14 +15,38 @@ struct GenArgs {
   std::string out;
   std::uint64_t seed = 1;
   std::string family = "default";
+  std::string rays = "camera";
+  std::int64_t count = 400;
+  int quads_per_vector = 1;
+  double scale = 1.0;
+  int width = 20, height = 20;
+  bool surface_options_given = false;  // any of --rays ... --height on the command line
 };
 
 int run_gen(const GenArgs& a) {
   namespace qv = quadcheck::vectors;
   const qv::Family* fam = qv::find_family(a.family);
   if (!fam) throw std::runtime_error("quadcheck gen: unknown family \"" + a.family + "\"");
+  if (fam->name == "default" && a.surface_options_given)
+    throw std::runtime_error(
+        "quadcheck gen: --rays, --count, --quads-per-vector, --scale, --width and --height apply to the "
+        "surface families, not to default");
+  if (!qv::find_ray_kind(a.rays)) throw std::runtime_error("quadcheck gen: unknown ray kind \"" + a.rays + "\"");
+  if (a.count < 1) throw std::runtime_error("quadcheck gen: --count must be at least 1");
+  if (a.quads_per_vector < 1 || a.quads_per_vector > 50)
+    throw std::runtime_error("quadcheck gen: --quads-per-vector must be in 1..50");
+  if (!std::isfinite(a.scale) || a.scale == 0)
+    throw std::runtime_error("quadcheck gen: --scale must be finite and nonzero");
+  if (a.width < 1 || a.height < 1 || a.width > 4096 || a.height > 4096)
+    throw std::runtime_error("quadcheck gen: --width and --height must be in 1..4096");
   qv::GenOptions opt;
   opt.seed = a.seed;
+  opt.rays = a.rays;
+  opt.count = a.count;
+  opt.quads_per_vector = a.quads_per_vector;
+  opt.scale = a.scale;
+  opt.width = a.width;
+  opt.height = a.height;
   const auto prov = qv::make_provenance("vectors", std::string(fam->name), a.seed, fam->params_json(opt));
   qv::VectorWriter w(a.out, prov);
   Progress progress("gen", "vectors");
@@ -40,8 +65,11 @@ void register_gen(CLI::App& app) {
   std::string fams;
   for (const auto& f : quadcheck::vectors::families())
     fams += "\n  " + std::string(f.name) + ": " + std::string(f.what);
+  std::string rays;
+  for (const auto& r : quadcheck::vectors::ray_kinds())
+    rays += "\n  " + std::string(r.name) + ": " + std::string(r.what);
   auto* cmd = app.add_subcommand("gen", "Write a generated set of test vectors (JSON Lines)");
-  cmd->footer("Families:" + fams +
+  cmd->footer("Families:" + fams + "\nRay kinds (--rays, for every family but default):" + rays +
               "\nThe output is written to a temporary file and renamed into place when complete. "
               "The header's date is now, or SOURCE_DATE_EPOCH when set (for byte-identical files).");
   cmd->add_option("--out,-o", args->out, "Vector file to write (replaced atomically)")->required();
@@ -49,7 +77,23 @@ void register_gen(CLI::App& app) {
                   "Seed of the random parts (unsigned 64-bit); the same seed gives the same vectors")
       ->capture_default_str();
   cmd->add_option("--family", args->family, "Generator family (see below)")->capture_default_str();
-  cmd->callback([args] { run_job("gen", [args] { return run_gen(*args); }); });
+  CLI::Option* opts[] = {
+      cmd->add_option("--rays", args->rays, "Ray kind (see below)")->capture_default_str(),
+      cmd->add_option("--count", args->count, "Number of vectors")->capture_default_str(),
+      cmd->add_option("--quads-per-vector", args->quads_per_vector,
+                      "Quadrics per vector (1-50): the target first, then others of the family")
+          ->capture_default_str(),
+      cmd->add_option("--scale", args->scale,
+                      "Multiply every coefficient by this factor, sign included (e.g. 1e-20, -3), then round")
+          ->capture_default_str(),
+      cmd->add_option("--width", args->width, "Camera image width in pixels")->capture_default_str(),
+      cmd->add_option("--height", args->height, "Camera image height in pixels")->capture_default_str(),
+  };
+  cmd->callback([args, opts] {
+    for (const CLI::Option* o : opts)
+      if (o->count() > 0) args->surface_options_given = true;
+    run_job("gen", [args] { return run_gen(*args); });
+  });
 }
 
 }  // namespace quadcheck::cli

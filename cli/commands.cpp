@@ -27,6 +27,7 @@ void run_job(const char* name, const std::function<int()>& job) {
 void register_all(CLI::App& app) {
   register_gen(app);
   register_eval(app);
+  register_judge(app);
   register_campaign(app);
   register_invsqrt(app);
 }

@@ -24,6 +24,7 @@ void run_job(const char* name, const std::function<int()>& job);
 // One function per subcommand, each in cmd_<name>.cpp.
 void register_gen(CLI::App& app);
 void register_eval(CLI::App& app);
+void register_judge(CLI::App& app);
 void register_campaign(CLI::App& app);
 void register_invsqrt(CLI::App& app);
 

@@ -188,9 +188,19 @@ Judgement judge(const vectors::Vector& v, const vectors::Result& res, const Opti
 
   core::Trace tr;
   const core::Output model = core::evaluate(v.input(), opt.profile, &tr);
-  j.backend_matches_model = model.status == res.status;
-  for (std::size_t k = 0; k < core::layout::kOutWords; ++k)
-    if (core::bits(model.words[k]) != core::bits(res.words[k])) j.backend_matches_model = false;
+  auto same_words = [](const core::Words8& x, const core::Words8& y) {
+    for (std::size_t k = 0; k < core::layout::kOutWords; ++k)
+      if (core::bits(x[k]) != core::bits(y[k])) return false;
+    return true;
+  };
+  // The backend "oracle" (`eval --backend oracle`) writes reference (a) as its
+  // words and (b) as its `geometric` words: those are its model.
+  const bool oracle_backend = res.backend == kOracleBackend;
+  j.backend_matches_model =
+      model.status == res.status &&
+      (oracle_backend ? same_words(res.words, j.exact_kernel.words) &&
+                            (!res.geometric || same_words(*res.geometric, j.geometric.words))
+                      : same_words(res.words, model.words));
   j.vs_exact = metrics(res.words, j.exact_kernel);
   j.vs_geometric = metrics(res.words, j.geometric);
 
@@ -262,7 +272,10 @@ Judgement judge(const vectors::Vector& v, const vectors::Result& res, const Opti
   // A sentence with the numbers.
   std::string s;
   if (j.cls == Class::kBackendMismatch) {
-    s = "the backend's words differ from the core model under profile " + core::profile_name(opt.profile);
+    s = oracle_backend ? "the oracle backend's words differ from the references under profile " +
+                             core::profile_name(opt.profile)
+                       : "the backend's words differ from the core model under profile " +
+                             core::profile_name(opt.profile);
   }
   if (j.geometry != Class::kAgreesExactly && j.geometry != Class::kUnexplained) {
     const QuadInfo& q = at(j.geometry_quad);

@@ -94,6 +94,37 @@ char* put_bits_array(char* p, const float* x, std::size_t n) {
 
 constexpr std::size_t array_text_size(std::size_t n) { return 2 + n * (kBitsTextSize + 2) + (n ? n - 1 : 0); }
 
+// The decoded fields of 8 output words, for people: ,"hit":..,"t":..,
+// "point":[..],"normal":[..],"index":.. Same rule as core::Output::hit().
+void append_decoded(std::string& out, const core::Words8& w) {
+  using namespace core::layout;
+  const bool hit = core::bits(w[kOutT]) != core::bits(-1.0F);
+  out += hit ? ",\"hit\":true,\"t\":" : ",\"hit\":false,\"t\":";
+  append_decimal(out, w[kOutT]);
+  out += ",\"point\":[";
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (k) out += ',';
+    append_decimal(out, w[kOutPoint + k]);
+  }
+  out += "],\"normal\":[";
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (k) out += ',';
+    append_decimal(out, w[kOutNormal + k]);
+  }
+  out += "],\"index\":";
+  if (!hit) {
+    out += "-1";
+  } else {
+    // The kernel writes (float)success_index, 0..49; anything that is not a
+    // small whole number (a broken backend) is shown as null.
+    const float x = w[kOutIndex];
+    if (x >= 0.0F && x <= 1.0e6F && std::floor(x) == x)
+      append_int(out, static_cast<long long>(x));
+    else
+      out += "null";
+  }
+}
+
 }  // namespace
 
 void append_vector_line(std::string& out, const Vector& v) {
@@ -135,7 +166,6 @@ std::string format_vector_line(const Vector& v) {
 }
 
 void append_result_line(std::string& out, const Result& r) {
-  using namespace core::layout;
   const auto& w = r.words;
   out += "{\"id\":";
   append_json_string(out, r.id);
@@ -147,31 +177,12 @@ void append_result_line(std::string& out, const Result& r) {
   append_json_string(out, r.backend);
   out += ",\"profile\":";
   append_json_string(out, r.profile);
-  // Decoded fields, for people. Same rule as core::Output::hit().
-  const bool hit = core::bits(w[kOutT]) != core::bits(-1.0F);
-  out += hit ? ",\"hit\":true,\"t\":" : ",\"hit\":false,\"t\":";
-  append_decimal(out, w[kOutT]);
-  out += ",\"point\":[";
-  for (std::size_t k = 0; k < 3; ++k) {
-    if (k) out += ',';
-    append_decimal(out, w[kOutPoint + k]);
-  }
-  out += "],\"normal\":[";
-  for (std::size_t k = 0; k < 3; ++k) {
-    if (k) out += ',';
-    append_decimal(out, w[kOutNormal + k]);
-  }
-  out += "],\"index\":";
-  if (!hit) {
-    out += "-1";
-  } else {
-    // The kernel writes (float)success_index, 0..49; anything that is not a
-    // small whole number (a broken backend) is shown as null.
-    const float x = w[kOutIndex];
-    if (x >= 0.0F && x <= 1.0e6F && std::floor(x) == x)
-      append_int(out, static_cast<long long>(x));
-    else
-      out += "null";
+  append_decoded(out, w);
+  if (r.geometric) {
+    out += ",\"geometric\":{\"words\":";
+    append_bits_array(out, r.geometric->begin(), r.geometric->end());
+    append_decoded(out, *r.geometric);
+    out += '}';
   }
   out += '}';
 }

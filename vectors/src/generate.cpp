@@ -367,10 +367,43 @@ std::string default_params(const GenOptions&) {
   return p.dump();
 }
 
+template <QuadricKind K>
+void one_kind(const GenOptions& opt, const VectorSink& sink) {
+  constexpr QuadricKind k = K;
+  generate_surfaces(&k, opt, sink);
+}
+template <QuadricKind K>
+std::string one_kind_params(const GenOptions& opt) {
+  constexpr QuadricKind k = K;
+  return surfaces_params_json(&k, opt);
+}
+void mixed(const GenOptions& opt, const VectorSink& sink) { generate_surfaces(nullptr, opt, sink); }
+std::string mixed_params(const GenOptions& opt) { return surfaces_params_json(nullptr, opt); }
+
+#define QUADCHECK_KIND(K, NAME, WHAT) {NAME, WHAT, &one_kind<QuadricKind::K>, &one_kind_params<QuadricKind::K>}
 constexpr Family kFamilies[] = {
     {"default", "the built-in set: a 20x20 ray-cast scene, random, special values and edge cases",
      &default_set, &default_params},
+    QUADCHECK_KIND(kSphere, "sphere", "spheres"),
+    QUADCHECK_KIND(kEllipsoid, "ellipsoid", "axis-aligned ellipsoids"),
+    QUADCHECK_KIND(kEllipsoidRotated, "ellipsoid-rotated", "rotated ellipsoids"),
+    QUADCHECK_KIND(kEllipticCylinder, "elliptic-cylinder", "elliptic cylinders"),
+    QUADCHECK_KIND(kParabolicCylinder, "parabolic-cylinder", "parabolic cylinders (x^2 - y = 0)"),
+    QUADCHECK_KIND(kHyperbolicCylinder, "hyperbolic-cylinder", "hyperbolic cylinders (x^2 - z^2 - 1 = 0)"),
+    QUADCHECK_KIND(kCone, "cone", "double cones (x^2 + z^2 - y^2 = 0)"),
+    QUADCHECK_KIND(kEllipticParaboloid, "elliptic-paraboloid", "elliptic paraboloids (x^2 + z^2 - y = 0)"),
+    QUADCHECK_KIND(kHyperbolicParaboloid, "hyperbolic-paraboloid", "hyperbolic paraboloids, saddles (x^2 - z^2 - y = 0)"),
+    QUADCHECK_KIND(kHyperboloidOneSheet, "hyperboloid-one-sheet", "hyperboloids of one sheet (x^2 + z^2 - y^2 - 1 = 0)"),
+    QUADCHECK_KIND(kHyperboloidTwoSheets, "hyperboloid-two-sheets", "hyperboloids of two sheets (y^2 - x^2 - z^2 - 1 = 0)"),
+    QUADCHECK_KIND(kPlane, "plane", "single planes (a = e = h = 0: the kernel's A is 0, it never hits them)"),
+    QUADCHECK_KIND(kPlanesCrossing, "planes-crossing", "pairs of crossing planes (x y = 0)"),
+    QUADCHECK_KIND(kPlanesParallel, "planes-parallel", "pairs of parallel planes (y^2 - 1 = 0)"),
+    QUADCHECK_KIND(kPlanesCoincident, "planes-coincident", "coincident plane pairs, a double plane (y^2 = 0)"),
+    QUADCHECK_KIND(kRankDeficient, "rank-deficient", "real locus a point (x^2+y^2+z^2 = 0) or a line (x^2+z^2 = 0)"),
+    QUADCHECK_KIND(kImaginary, "imaginary", "empty (imaginary) quadrics: x^2+y^2+z^2+1, x^2+z^2+1, y^2+1"),
+    {"mixed", "every quadric family above in turn, at random", &mixed, &mixed_params},
 };
+#undef QUADCHECK_KIND
 
 }  // namespace
 

@@ -429,19 +429,31 @@ std::optional<LineError> parse_result(std::string_view text, Result& out) {
     return std::nullopt;
   };
   if (auto e = get_string("id", true, out.id)) return e;
-  const auto w = j.find("words");
-  if (w == j.end()) return semantic("missing key \"words\"");
-  if (!w->is_array()) return semantic(std::string("\"words\" must be an array of 8 bit-pattern strings, got ") + json_type(*w));
-  if (w->size() != out.words.size())
-    return semantic("\"words\" has " + std::to_string(w->size()) + " values, needs 8");
-  for (std::size_t k = 0; k < out.words.size(); ++k) {
-    const auto& x = (*w)[k];
-    std::optional<std::uint32_t> u;
-    if (x.is_string()) u = parse_bits(x.get_ref<const std::string&>());
-    if (!u)
-      return semantic("\"words\"[" + std::to_string(k) + "]: need \"0x\" and exactly 8 hex digits, got " +
-                      (x.is_string() ? json_quoted(x.get_ref<const std::string&>()) : std::string(json_type(x))));
-    out.words[k] = core::from_bits(*u);
+  // `words` of the object o into dst; `name` is the key path for messages.
+  auto get_words = [](const json& o, const std::string& name, core::Words8& dst) -> std::optional<LineError> {
+    const auto w = o.find("words");
+    if (w == o.end()) return semantic("missing key " + name);
+    if (!w->is_array()) return semantic(name + " must be an array of 8 bit-pattern strings, got " + json_type(*w));
+    if (w->size() != dst.size()) return semantic(name + " has " + std::to_string(w->size()) + " values, needs 8");
+    for (std::size_t k = 0; k < dst.size(); ++k) {
+      const auto& x = (*w)[k];
+      std::optional<std::uint32_t> u;
+      if (x.is_string()) u = parse_bits(x.get_ref<const std::string&>());
+      if (!u)
+        return semantic(name + "[" + std::to_string(k) + "]: need \"0x\" and exactly 8 hex digits, got " +
+                        (x.is_string() ? json_quoted(x.get_ref<const std::string&>()) : std::string(json_type(x))));
+      dst[k] = core::from_bits(*u);
+    }
+    return std::nullopt;
+  };
+  if (auto e = get_words(j, "\"words\"", out.words)) return e;
+  // Optional second word set (reference (b) from `eval --backend oracle`).
+  out.geometric.reset();
+  if (const auto g = j.find("geometric"); g != j.end()) {
+    if (!g->is_object()) return semantic(std::string("\"geometric\" must be an object, got ") + json_type(*g));
+    core::Words8 gw{};
+    if (auto e = get_words(*g, "\"geometric\".\"words\"", gw)) return e;
+    out.geometric = gw;
   }
   std::string status;
   if (auto e = get_string("status", true, status)) return e;

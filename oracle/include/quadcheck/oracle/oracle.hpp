@@ -190,6 +190,14 @@ struct Judgement {
   std::string explanation;
 };
 
+// The backend is checked against its model: core::evaluate under
+// opt.profile, except for results whose backend is kOracleBackend ("oracle",
+// written by `eval --backend oracle`), whose model is reference (a) for
+// `words` and reference (b) for the optional `geometric` words. A mismatch is
+// kBackendMismatch. Judging the oracle's own results therefore gives
+// rounding == kAgreesExactly for every in-domain vector (geometry is still
+// (a) vs (b)).
+inline constexpr const char* kOracleBackend = "oracle";
 Judgement judge(const vectors::Vector& v, const vectors::Result& kernel_result,
                 const Options& opt = {});
 

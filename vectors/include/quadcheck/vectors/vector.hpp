@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -42,6 +43,9 @@ struct Result {
   core::Status status = core::Status::kOk;
   std::string backend;                  // core, oracle, csim-host, vitis-csim, board
   std::string profile;                  // core profile name or spec; empty when not applicable
+  // A second word set, written only by `eval --backend oracle`: reference (b),
+  // the geometric truth (key "geometric"; `words` is then reference (a)).
+  std::optional<core::Words8> geometric;
 };
 
 // The provenance header: the first line of a file, `{"quadcheck": {...}}`.

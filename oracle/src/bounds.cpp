@@ -1,0 +1,499 @@
+// quadcheck oracle: rigorous per-vector bounds on the kernel's rounding error
+// (bounds.hpp; derivation in docs/error-analysis.md).
+//
+// Running error analysis. Every float operation of the listing is replayed
+// under the profile's arithmetic (core::Arith, so flushing and overflow are
+// the kernel's) on pairs Fv{v, e}: v the kernel's float, e >= |v - x| with x
+// the exact value of the same expression at the exact inputs (reference (a)).
+// For z = fl(x op y):
+//   |z - x op y| <= |z - (x^ op y^)|  (local: the operation's own rounding)
+//                 + |x^ op y^ - x op y|  (propagated)
+// and the local error is computed EXACTLY in double, not bounded by u|z|:
+//  * mul: d = x^ y^ is exact in double (24 x 24 bits); |z - d| is exact (the
+//    difference is < 2^-150 or < half an ulp of z and a multiple of d's
+//    last bit, which is >= |d| 2^-47: at most 48 significant bits).
+//  * add/sub: s = x^ + y^ in double and its exact error err (Fast2Sum: the
+//    operands are floats, no overflow); w = z - s is exact (both multiples of
+//    s's last bit, |w| < 2^30 of them), local = |w - err| (one rounding, up).
+//  * div: z q^ is exact in double; local = |p^ - z q^| / |q^| (rounded up).
+//  * sqrt: z^2 - x^ is exact (Sterbenz); local = |z^2 - x^| / (z + sqrt x^)
+//    with the denominator rounded down.
+// Under FTZ a flushed result has local error |x^ op y^| < 2^-126 and the same
+// formulas give it (z = 0); a flushed input word has error |x| (ld()).
+// Propagation:
+//   mul: |x^| ey + |y^| ex + ex ey
+//   add: ex + ey
+//   div: (ep + |p^| eq / |q^|) / L,  L = |q^| - eq > 0 (else no bound)
+//   sqrt: min(sqrt(ex), ex / (sqrt(x^) + sqrt(max(0, x^ - ex))))
+// Every double operation on the (nonnegative) bounds is rounded to nearest and
+// then moved up one ulp (next_up; down for the few lower bounds), which is
+// valid in the whole double range, subnormals included; an operation with an
+// exactly zero operand is exact and is not moved. So each bound is >= the
+// real-number bound it stands for: never too small.
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+#include "fast.hpp"
+#include "internal.hpp"
+#include "quadcheck/oracle/bounds.hpp"
+#include "quadcheck/oracle/oracle.hpp"
+
+namespace quadcheck::oracle {
+
+const char* decision_name(Decision d) {
+  switch (d) {
+    case Decision::kAZero: return "a_zero";
+    case Decision::kDiscSign: return "disc_sign";
+    case Decision::kEpsT1: return "t1_eps";
+    case Decision::kEpsT0: return "t0_eps";
+    case Decision::kNearest: return "nearest";
+    case Decision::kCapBound: return "cap";
+  }
+  return "?";
+}
+
+const char* field_name(Field f) {
+  switch (f) {
+    case Field::kA: return "A";
+    case Field::kB: return "B";
+    case Field::kC: return "C";
+    case Field::kDisc: return "disc";
+    case Field::kDs: return "ds";
+    case Field::kT0: return "t0";
+    case Field::kT1: return "t1";
+  }
+  return "?";
+}
+
+bool VectorBounds::at_risk_of(Decision d) const {
+  for (const AtRisk& r : at_risk)
+    if (r.decision == d) return true;
+  return false;
+}
+
+std::string VectorBounds::describe() const {
+  if (!defined) return "no bound (outside the domain)";
+  if (at_risk.empty()) return "no decision at risk";
+  std::string s = "decisions at risk:";
+  char buf[64];
+  for (const AtRisk& r : at_risk) {
+    std::snprintf(buf, sizeof buf, " %s@%d", decision_name(r.decision), static_cast<int>(r.quad));
+    s += buf;
+  }
+  return s;
+}
+
+namespace {
+
+using detail::next_down;
+using detail::next_up;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Upward-rounded operations on nonnegative bounds (inf allowed). An exactly
+// zero operand makes the operation exact.
+inline double uadd(double a, double b) {
+  if (a == 0) return b;
+  if (b == 0) return a;
+  return next_up(a + b);
+}
+inline double umul(double a, double b) {
+  if (a == 0 || b == 0) return 0;
+  return next_up(a * b);
+}
+inline double udiv(double a, double b) {  // b > 0, a lower bound of the true divisor
+  if (a == 0) return 0;
+  return next_up(a / b);
+}
+inline double usqrt(double a) { return a == 0 ? 0 : next_up(std::sqrt(a)); }
+
+// Enclosure of the exact value x with |x^ - x| <= e.
+inline double lo_of(double x, double e) { return e == 0 ? x : next_down(x - e); }
+inline double hi_of(double x, double e) { return e == 0 ? x : next_up(x + e); }
+
+bool same_float(float a, float b) { return core::bits(a) == core::bits(b) || (a != a && b != b); }
+
+// A kernel float and a bound on its distance to the exact value.
+struct Fv {
+  float v;
+  double e;
+};
+
+template <typename A>
+struct Ops {
+  // A buffer word as the operator cores see it (FTZ: subnormals flushed; the
+  // exact value is the unflushed word).
+  static Fv ld(float x) {
+    const float l = A::load(x);
+    return {l, core::bits(l) == core::bits(x) ? 0.0 : std::fabs(static_cast<double>(x))};
+  }
+  static Fv k(float c) { return {c, 0.0}; }
+
+  static Fv mul(Fv x, Fv y) {
+    const float z = A::mul(x.v, y.v);
+    if (!std::isfinite(z)) return {z, kInf};
+    const double d = static_cast<double>(x.v) * static_cast<double>(y.v);  // exact
+    double e = std::fabs(static_cast<double>(z) - d);                      // exact local error
+    if (x.e != 0 || y.e != 0)
+      e = uadd(e, uadd(uadd(umul(std::fabs(static_cast<double>(x.v)), y.e),
+                            umul(std::fabs(static_cast<double>(y.v)), x.e)),
+                       umul(x.e, y.e)));
+    return {z, e};
+  }
+
+  // z = fl(a + b) for the float operands a, b (b already negated for a subtraction).
+  static Fv sum(float z, float a, float b, double ea, double eb) {
+    if (!std::isfinite(z)) return {z, kInf};
+    const double x = a, y = b;
+    const double s = x + y;
+    const bool xbig = std::fabs(x) >= std::fabs(y);
+    const double big = xbig ? x : y, small = xbig ? y : x;
+    const double err = small - (s - big);  // x + y = s + err exactly (Fast2Sum)
+    const double w = static_cast<double>(z) - s;  // exact
+    const double loc = w == err ? 0.0 : next_up(std::fabs(w - err));
+    return {z, uadd(loc, uadd(ea, eb))};
+  }
+  static Fv add(Fv x, Fv y) { return sum(A::add(x.v, y.v), x.v, y.v, x.e, y.e); }
+  static Fv sub(Fv x, Fv y) { return sum(A::sub(x.v, y.v), x.v, core::negate(y.v), x.e, y.e); }
+
+  static Fv div(Fv p, Fv q) {
+    const float z = A::div(p.v, q.v);
+    if (!std::isfinite(z)) return {z, kInf};
+    const double qa = std::fabs(static_cast<double>(q.v));
+    if (!(qa > 0)) return {z, kInf};
+    const double r = static_cast<double>(z) * static_cast<double>(q.v);  // exact
+    const double num = std::fabs(static_cast<double>(p.v) - r);
+    double e = num == 0 ? 0.0 : udiv(next_up(num), qa);
+    if (p.e != 0 || q.e != 0) {
+      const double L = q.e == 0 ? qa : next_down(qa - q.e);  // <= |q|
+      if (!(L > 0)) return {z, kInf};
+      e = uadd(e, udiv(uadd(p.e, udiv(umul(std::fabs(static_cast<double>(p.v)), q.e), qa)), L));
+    }
+    return {z, e};
+  }
+
+  static Fv sqrt(Fv x) {
+    const float z = A::sqrt(x.v);
+    if (!std::isfinite(z)) return {z, kInf};
+    const double xv = x.v;
+    if (!(xv > 0)) return {z, usqrt(x.e)};  // +-0
+    const double zz = static_cast<double>(z) * static_cast<double>(z) - xv;  // exact (Sterbenz)
+    const double sq_lo = next_down(std::sqrt(xv));                           // <= sqrt(x^)
+    double e = zz == 0 ? 0.0 : udiv(std::fabs(zz), next_down(static_cast<double>(z) + sq_lo));
+    // |sqrt x^ - sqrt x| = |x^ - x| / (sqrt x^ + sqrt x), sqrt x >= sqrt(max(0, x^ - ex)).
+    if (x.e != 0) {
+      const double rest = lo_of(xv, x.e);
+      const double den = rest > 0 ? next_down(sq_lo + next_down(std::sqrt(rest))) : sq_lo;
+      e = uadd(e, std::fmin(usqrt(x.e), udiv(x.e, den)));
+    }
+    return {z, e};
+  }
+};
+
+// The hit's quantities all depend on the one rounded t. Av carries the error
+// of a kernel float as c * eps + rho with eps = t^ - t (|eps| <= E, the t
+// bound), c a coefficient computed in double, |rho| <= r: first-order affine
+// arithmetic with one noise symbol. The error along the ray (all three point
+// components move with eps) and its part along the gradient, which the
+// normalisation cancels, are then not added up in absolute value. Each
+// coefficient's own rounding (at most 2^-51 of its terms, plus 2^-1073 for
+// underflow) goes into r, times E.
+struct Av {
+  float v;
+  double c, r;
+};
+inline double av_bound(const Av& a, double E) { return uadd(umul(std::fabs(a.c), E), a.r); }
+
+template <typename A>
+struct AOps {
+  using O = Ops<A>;
+  double E;  // the bound on |eps|
+  Av ld(float x) const {
+    const Fv f = O::ld(x);
+    return {f.v, 0.0, f.e};
+  }
+  static Av k(float c) { return {c, 0.0, 0.0}; }
+  double coef_err(double c1, double c2, double scale) const {
+    if (c1 == 0 && c2 == 0) return 0.0;
+    return umul(uadd(umul(uadd(std::fabs(c1), std::fabs(c2)), scale), 0x1p-1073), E);
+  }
+  Av mul(const Av& x, const Av& y) const {
+    const float z = A::mul(x.v, y.v);
+    if (!std::isfinite(z)) return {z, 0.0, kInf};
+    const double xv = x.v, yv = y.v;
+    const double loc = std::fabs(static_cast<double>(z) - xv * yv);  // exact, as in Ops::mul
+    const double c1 = xv * y.c, c2 = yv * x.c;
+    const double bx = av_bound(x, E), by = av_bound(y, E);
+    double r = uadd(loc, uadd(umul(std::fabs(xv), y.r), umul(std::fabs(yv), x.r)));
+    r = uadd(r, uadd(umul(bx, by), coef_err(c1, c2, 0x1p-51)));
+    return {z, c1 + c2, r};
+  }
+  Av sum(float z, float a, float b, const Av& x, double cy, double ry) const {
+    const Fv f = O::sum(z, a, b, 0.0, 0.0);  // the local error alone
+    if (!(f.e < kInf)) return {z, 0.0, kInf};
+    return {z, x.c + cy, uadd(uadd(f.e, uadd(x.r, ry)), coef_err(x.c, cy, 0x1p-52))};
+  }
+  Av add(const Av& x, const Av& y) const { return sum(A::add(x.v, y.v), x.v, y.v, x, y.c, y.r); }
+  Av sub(const Av& x, const Av& y) const { return sum(A::sub(x.v, y.v), x.v, core::negate(y.v), x, -y.c, y.r); }
+};
+
+// Risk of "x < k" (strict) flipping between the kernel float x^ and the exact x.
+bool risk_lt(float xf, double e, double k) {
+  if (!std::isfinite(xf) || !(e < kInf)) return true;
+  const double x = xf;
+  return x < k ? hi_of(x, e) >= k : lo_of(x, e) < k;
+}
+// Risk of "x > k" flipping.
+bool risk_gt(float xf, double e, double k) {
+  if (!std::isfinite(xf) || !(e < kInf)) return true;
+  const double x = xf;
+  return x > k ? lo_of(x, e) <= k : hi_of(x, e) > k;
+}
+
+struct QuadOut {
+  QuadBounds b;
+  bool has_cand = false;
+  Fv cand{0, 0};
+};
+
+[[noreturn]] void mismatch(const char* what) {
+  throw std::invalid_argument(std::string("oracle::bound: the trace does not match the vector under this profile (") +
+                              what + ")");
+}
+
+template <typename A>
+QuadOut quad(const float* q, const core::Ray& ray, double eps, core::EpsCompare epsmode,
+             const core::QuadTrace& tr) {
+  using namespace core::layout;
+  using O = Ops<A>;
+  const Fv px = O::ld(ray.origin[0]), py = O::ld(ray.origin[1]), pz = O::ld(ray.origin[2]);
+  const Fv dx = O::ld(ray.direction[0]), dy = O::ld(ray.direction[1]), dz = O::ld(ray.direction[2]);
+  const Fv a = O::ld(q[kA]), b = O::ld(q[kB]), c = O::ld(q[kC]), d = O::ld(q[kD]), e = O::ld(q[kE]);
+  const Fv f = O::ld(q[kF]), g = O::ld(q[kG]), h = O::ld(q[kH]), i = O::ld(q[kI]), j = O::ld(q[kJ]);
+  const Fv two = O::k(2.0F), four = O::k(4.0F);
+  auto mul3 = [](Fv x, Fv y, Fv z) { return O::mul(O::mul(x, y), z); };
+
+  // The listing's order, operation for operation (core/kernel.hpp, quad_candidate).
+  Fv Aq = mul3(a, dx, dx);
+  Aq = O::add(Aq, mul3(O::mul(two, b), dx, dy));
+  Aq = O::add(Aq, mul3(O::mul(two, c), dx, dz));
+  Aq = O::add(Aq, mul3(e, dy, dy));
+  Aq = O::add(Aq, mul3(O::mul(two, f), dy, dz));
+  Aq = O::add(Aq, mul3(h, dz, dz));
+
+  Fv s = mul3(a, px, dx);
+  s = O::add(s, O::mul(b, O::add(O::mul(px, dy), O::mul(dx, py))));
+  s = O::add(s, O::mul(c, O::add(O::mul(px, dz), O::mul(dx, pz))));
+  s = O::add(s, O::mul(d, dx));
+  s = O::add(s, mul3(e, py, dy));
+  s = O::add(s, O::mul(f, O::add(O::mul(py, dz), O::mul(dy, pz))));
+  s = O::add(s, O::mul(g, dy));
+  s = O::add(s, mul3(h, pz, dz));
+  s = O::add(s, O::mul(i, dz));
+  const Fv Bq = O::mul(two, s);
+
+  Fv Cq = mul3(a, px, px);
+  Cq = O::add(Cq, mul3(O::mul(two, b), px, py));
+  Cq = O::add(Cq, mul3(O::mul(two, c), px, pz));
+  Cq = O::add(Cq, O::mul(O::mul(two, d), px));
+  Cq = O::add(Cq, mul3(e, py, py));
+  Cq = O::add(Cq, mul3(O::mul(two, f), py, pz));
+  Cq = O::add(Cq, O::mul(O::mul(two, g), py));
+  Cq = O::add(Cq, mul3(h, pz, pz));
+  Cq = O::add(Cq, O::mul(O::mul(two, i), pz));
+  Cq = O::add(Cq, j);
+
+  if (!same_float(Aq.v, tr.A) || !same_float(Bq.v, tr.B) || !same_float(Cq.v, tr.C)) mismatch("A, B, C");
+
+  QuadOut out;
+  QuadBounds& qb = out.b;
+  qb.branch = tr.branch;
+  qb.A = Aq.e, qb.B = Bq.e, qb.C = Cq.e;
+  qb.disc = qb.ds = qb.t0 = qb.t1 = kNaN;
+  qb.candidate_bound = kNaN;
+  // A == 0 (a NaN A goes on).
+  qb.at_risk_a_zero = !std::isfinite(Aq.v) || !(Aq.e < kInf) ||
+                      (Aq.v == 0 ? Aq.e > 0 : std::fabs(static_cast<double>(Aq.v)) <= Aq.e);
+  if (A::eq(Aq.v, 0.0F)) {
+    if (tr.branch != core::Branch::kAZero) mismatch("branch");
+    return out;
+  }
+  const Fv disc = O::sub(O::mul(Bq, Bq), mul3(four, Aq, Cq));
+  if (!same_float(disc.v, tr.disc)) mismatch("disc");
+  qb.disc = disc.e;
+  qb.at_risk_disc_sign = risk_lt(disc.v, disc.e, 0.0);
+  if (A::lt(disc.v, 0.0F)) {
+    if (tr.branch != core::Branch::kDiscNegative) mismatch("branch");
+    return out;
+  }
+  const Fv ds = O::sqrt(disc);
+  const Fv two_a = O::mul(two, Aq);
+  const Fv minus_b{core::negate(Bq.v), Bq.e};
+  const Fv t0 = O::div(O::sub(minus_b, ds), two_a);
+  const Fv t1 = O::div(O::add(minus_b, ds), two_a);
+  if (!same_float(ds.v, tr.ds) || !same_float(t0.v, tr.t0) || !same_float(t1.v, tr.t1)) mismatch("roots");
+  qb.ds = ds.e, qb.t0 = t0.e, qb.t1 = t1.e;
+  qb.at_risk_t1_eps = risk_lt(t1.v, t1.e, eps);
+  core::Branch br;
+  if (core::below_epsilon<A>(t1.v, epsmode)) {
+    br = core::Branch::kBehind;
+  } else {
+    qb.at_risk_t0_eps = risk_gt(t0.v, t0.e, eps);
+    br = core::above_epsilon<A>(t0.v, epsmode) ? core::Branch::kNearRoot : core::Branch::kFarRoot;
+  }
+  if (br != tr.branch) mismatch("branch");
+  if (br != core::Branch::kBehind) {
+    out.has_cand = true;
+    out.cand = br == core::Branch::kNearRoot ? t0 : t1;
+    qb.candidate = out.cand.v;
+    qb.candidate_bound = out.cand.e;
+    qb.at_risk_cap = risk_lt(out.cand.v, out.cand.e, kCap);
+  }
+  return out;
+}
+
+constexpr std::size_t kRow[3][4] = {{core::layout::kA, core::layout::kB, core::layout::kC, core::layout::kD},
+                                    {core::layout::kB, core::layout::kE, core::layout::kF, core::layout::kG},
+                                    {core::layout::kC, core::layout::kF, core::layout::kH, core::layout::kI}};
+
+// |estimate| for a nonnegative float input: the bit trick with the sign bit cleared.
+float estimate_magnitude(float n, const core::Profile& p) {
+  return core::from_bits(core::invsqrt_estimate_bits(core::bits(n), p.read, p.beyond) & ~core::kSignBit);
+}
+
+template <typename A>
+VectorBounds run(const vectors::Vector& v, const core::Trace& tr, const core::Profile& prof) {
+  VectorBounds vb;
+  const std::size_t n = static_cast<std::size_t>(v.num_quads);
+  if (tr.evaluated != v.num_quads) mismatch("quadric count");
+  const double eps = epsilon(prof);
+  vb.defined = true;
+  vb.quads.reserve(n);
+  vb.index = tr.index;
+  std::vector<Fv> cand(n, Fv{0, kNaN});
+  std::vector<char> has(n, 0);
+  for (std::size_t x = 0; x < n; ++x) {
+    QuadOut qo = quad<A>(v.quads[x].data(), v.ray, eps, prof.eps, tr.quads[x]);
+    has[x] = qo.has_cand;
+    cand[x] = qo.cand;
+    const QuadBounds& qb = qo.b;
+    const auto xi = static_cast<std::int32_t>(x);
+    if (qb.at_risk_a_zero) vb.at_risk.push_back({Decision::kAZero, xi});
+    if (qb.at_risk_disc_sign) vb.at_risk.push_back({Decision::kDiscSign, xi});
+    if (qb.at_risk_t1_eps) vb.at_risk.push_back({Decision::kEpsT1, xi});
+    if (qb.at_risk_t0_eps) vb.at_risk.push_back({Decision::kEpsT0, xi});
+    if (qb.at_risk_cap) vb.at_risk_cap = true;
+    vb.quads.push_back(qb);
+  }
+  // The scan. Enclosures of the candidates' exact values; another candidate
+  // whose enclosure meets the winner's (and may be below the cap) may be the
+  // exact nearest (ties included: the first index wins).
+  auto lo = [&](std::size_t x) {
+    return std::isfinite(cand[x].v) && cand[x].e < kInf ? lo_of(cand[x].v, cand[x].e) : -kInf;
+  };
+  auto hi = [&](std::size_t x) {
+    return std::isfinite(cand[x].v) && cand[x].e < kInf ? hi_of(cand[x].v, cand[x].e) : kInf;
+  };
+  const int w = tr.index;
+  if (w >= 0) {
+    const auto wu = static_cast<std::size_t>(w);
+    if (!has[wu]) mismatch("winner");
+    const double lw = lo(wu), hw = hi(wu);
+    for (std::size_t x = 0; x < n; ++x)
+      if (x != wu && has[x] && lo(x) < kCap && lo(x) <= hw && lw <= hi(x)) vb.at_risk_nearest = true;
+    if (vb.at_risk_nearest) vb.at_risk.push_back({Decision::kNearest, w});
+  }
+  for (std::size_t x = 0; x < n; ++x)
+    if (has[x] && vb.quads[x].at_risk_cap) vb.at_risk.push_back({Decision::kCapBound, static_cast<std::int32_t>(x)});
+
+  if (w < 0) {
+    vb.t = kNaN, vb.norm2 = kNaN, vb.invsqrt = kNaN;
+    vb.point = vb.normal = vb.gradient = {kNaN, kNaN, kNaN};
+    return vb;
+  }
+  // The hit: the listing's order (core/kernel.hpp, evaluate_with).
+  const Fv t = cand[static_cast<std::size_t>(w)];
+  if (!same_float(t.v, tr.t_final)) mismatch("t_final");
+  vb.t = t.e;
+  const float* q = v.quads[static_cast<std::size_t>(w)].data();
+  const AOps<A> X{t.e};
+  const Av ta{t.v, 1.0, 0.0};
+  Av p[3], nv[3];
+  for (std::size_t k = 0; k < 3; ++k) {
+    p[k] = X.add(X.ld(v.ray.origin[k]), X.mul(ta, X.ld(v.ray.direction[k])));
+    vb.point[k] = av_bound(p[k], X.E);
+  }
+  for (std::size_t r = 0; r < 3; ++r) {
+    nv[r] = X.add(X.add(X.add(X.mul(X.ld(q[kRow[r][0]]), p[0]), X.mul(X.ld(q[kRow[r][1]]), p[1])),
+                        X.mul(X.ld(q[kRow[r][2]]), p[2])),
+                  X.ld(q[kRow[r][3]]));
+    vb.gradient[r] = av_bound(nv[r], X.E);
+  }
+  const Av N = X.add(X.add(X.mul(nv[0], nv[0]), X.mul(nv[1], nv[1])), X.mul(nv[2], nv[2]));
+  const double EN = av_bound(N, X.E);
+  vb.norm2 = EN;
+  for (std::size_t k = 0; k < 3; ++k)
+    if (!same_float(p[k].v, tr.point[k]) || !same_float(nv[k].v, tr.gradient[k])) mismatch("hit");
+  if (!same_float(N.v, tr.norm2)) mismatch("norm2");
+
+  // calcInvSqRoot. (a) applies the bit trick to N_f = the float nearest the
+  // exact |n|^2 and the Newton step h(y0) = y0 (3/2 - |n|^2 y0^2 / 2) exactly;
+  // the kernel to its own float N^. Split
+  //   y_k - y_a = [y_k - h(y0_k)] + [h(y0_k) - h(y0_a)],  h at the exact |n|^2:
+  // the first is the running error of the kernel's four Newton operations with
+  // y0_k an exact constant; the second is at most max|h'| |y0_k - y0_a|, with
+  // |h'(y)| = 1.5 |1 - |n|^2 y^2| and y0_a confined by N_f's range.
+  const float y0 = core::from_bits(core::invsqrt_estimate_bits(core::bits(N.v), prof.read, prof.beyond));
+  if (!same_float(y0, tr.mod.estimate)) mismatch("invsqrt estimate");
+  const Av Y0 = X.k(y0);
+  const Av hn = X.mul(N, X.k(0.5F));
+  Av y = X.mul(Y0, X.sub(X.k(1.5F), X.mul(X.mul(hn, Y0), Y0)));
+  if (!same_float(y.v, tr.mod.result)) mismatch("invsqrt result");
+  bool certain = false;
+  if (std::isfinite(N.v) && EN < kInf && std::isfinite(y0)) {
+    const double nlo = std::fmax(0.0, lo_of(N.v, EN)), nhi = hi_of(N.v, EN);
+    const float flo = static_cast<float>(nlo), fhi = static_cast<float>(nhi);  // RN is monotone
+    if (std::isfinite(fhi)) {
+      const double ymax = estimate_magnitude(flo, prof), ymin = estimate_magnitude(fhi, prof);
+      const double yk = std::fabs(static_cast<double>(y0));
+      certain = ymax == ymin;
+      if (!certain) {
+        const double d1 = ymax - yk, d2 = yk - ymin;  // >= 0 (monotone estimate)
+        const double dy0 = next_up(std::fmax(d1, d2));
+        const double wlo = next_down(ymin * ymin * nlo);  // ymin^2 exact
+        const double whi = next_up(ymax * ymax * nhi);
+        const double m = std::fmax(std::fmax(next_up(whi - 1.0), next_up(1.0 - wlo)), 0.0);
+        y.r = uadd(y.r, umul(next_up(1.5 * m), dy0));
+      }
+    } else {
+      y.r = kInf;
+    }
+  } else {
+    y.r = kInf;
+  }
+  vb.invsqrt = av_bound(y, X.E);
+  vb.invsqrt_estimate_certain = certain;
+  for (std::size_t r = 0; r < 3; ++r) vb.normal[r] = av_bound(X.mul(nv[r], y), X.E);
+  return vb;
+}
+
+}  // namespace
+
+VectorBounds bound(const vectors::Vector& v, const core::Trace& trace, const core::Profile& profile) {
+  if (detail::domain_of(v) != Domain::kOk) return VectorBounds{};
+  return core::with_arith(profile, [&]<typename A>() { return run<A>(v, trace, profile); });
+}
+
+VectorBounds bound(const vectors::Vector& v, const core::Profile& profile) {
+  if (detail::domain_of(v) != Domain::kOk) return VectorBounds{};
+  core::Trace tr;
+  core::evaluate(v.input(), profile, &tr);
+  return bound(v, tr, profile);
+}
+
+}  // namespace quadcheck::oracle
