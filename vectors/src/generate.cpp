@@ -216,32 +216,6 @@ void bit_vectors(Rng& rng, const VectorSink& sink) {
   }
 }
 
-// Encodings of every class of float value.
-struct Special {
-  std::uint32_t bits;
-  const char* what;
-};
-constexpr std::array<Special, 19> kSpecials{{
-    {0x00000000u, "+0"},
-    {0x80000000u, "-0"},
-    {0x00000001u, "min subnormal"},
-    {0x80000001u, "-min subnormal"},
-    {0x00400000u, "mid subnormal"},
-    {0x007FFFFFu, "max subnormal"},
-    {0x807FFFFFu, "-max subnormal"},
-    {0x00800000u, "min normal"},
-    {0x3F800000u, "1"},
-    {0xBF800000u, "-1"},
-    {0x7F7FFFFFu, "max finite"},
-    {0xFF7FFFFFu, "-max finite"},
-    {0x7F800000u, "+inf"},
-    {0xFF800000u, "-inf"},
-    {0x7FC00000u, "quiet NaN"},
-    {0x7FC12345u, "quiet NaN, payload"},
-    {0xFFC00000u, "-quiet NaN (x86 default)"},
-    {0x7F800001u, "signalling NaN, payload 1"},
-    {0xFFA5A5A5u, "-signalling NaN, payload"},
-}};
 
 // A unit sphere at the origin and a ray from z = -5 along +z: hits at t = 4.
 Vector base_hit(std::string id) { return make(std::move(id), {0, 0, -5}, {0, 0, 1}, {sphere(0, 0, 0, 1)}); }
@@ -249,7 +223,7 @@ Vector base_hit(std::string id) { return make(std::move(id), {0, 0, -5}, {0, 0, 
 void special_vectors(const VectorSink& sink) {
   static constexpr const char* kRayNames[6] = {"px", "py", "pz", "dx", "dy", "dz"};
   static constexpr const char* kCoefNames[10] = {"a", "b", "c", "d", "e", "f", "g", "h", "i", "j"};
-  for (const auto& s : kSpecials) {
+  for (const auto& s : special_floats()) {  // every class of float value (specials.cpp)
     const std::string hex = format_bits(s.bits);
     for (std::size_t k = 0; k < 6; ++k) {
       Vector v = base_hit(std::string("special/ray.") + kRayNames[k] + "=" + hex);
@@ -264,7 +238,13 @@ void special_vectors(const VectorSink& sink) {
   }
   // Output words kept on a miss: every special value in out_init.
   Vector miss = make("special/out_init-miss", {0, 0, -5}, {0, 1, 0}, {sphere(0, 0, 0, 1)});
-  for (std::size_t k = 0; k < 8; ++k) miss.out_init[k] = core::from_bits(kSpecials[k * 2 + 2].bits);
+  // (word 0 is overwritten by the miss; words 1-7 must come back bit for bit)
+  constexpr std::string_view kKept[8] = {"+inf", "-0", "min subnormal", "-max subnormal",
+                                         "quiet NaN, payload", "-quiet NaN (x86 default)",
+                                         "signalling NaN, payload 1", "-signalling NaN, payload"};
+  for (std::size_t k = 0; k < 8; ++k)
+    for (const auto& s : special_floats())
+      if (s.what == kKept[k]) miss.out_init[k] = core::from_bits(s.bits);
   sink(miss);
 }
 
