@@ -11,6 +11,9 @@
 //   BM_Analyze        oracle::analyze: both references and the per-quadric analysis
 //   BM_Judge          oracle::judge of the core's result (analyze + traced model + metrics + sentence)
 //   BM_*Exact         the same with Options::force_exact (every decision and word exact)
+//   BM_Bound          oracle::bound(v, trace, profile) from the core's trace (precomputed):
+//                     the rigorous error bound alone (docs/error-analysis.md, "Cost")
+//   BM_BoundTraced    core::evaluate with trace + oracle::bound: what the judge adds per vector
 // Counters: ns/test = time per ray-quadric test (quadrics the kernel loops over);
 // x_core = that time over BM_Core's on the same set (measured once, beside);
 // exact_quads = share of quadrics the filter could not decide.
@@ -22,6 +25,7 @@
 #include <vector>
 
 #include "quadcheck/core/kernel.hpp"
+#include "quadcheck/oracle/bounds.hpp"
 #include "quadcheck/oracle/oracle.hpp"
 #include "quadcheck/vectors/generate.hpp"
 
@@ -34,6 +38,7 @@ namespace {
 struct Set {
   std::vector<qv::Vector> vectors;
   std::vector<qv::Result> results;  // the core's, for BM_Judge
+  std::vector<qc::Trace> traces;    // the core's traces (intended profile), for BM_Bound
   double tests = 0;                 // ray-quadric tests per pass
   double core_ns_per_test = 0;      // BM_Core's figure, measured once
 };
@@ -73,7 +78,9 @@ const Set& get_set(std::int64_t which) {
   fam->generate(opt, [&](const qv::Vector& v) { s.vectors.push_back(v); });
   for (const auto& v : s.vectors) {
     s.tests += evaluated_quads(v);
-    const qc::Output o = qc::evaluate(v.input());
+    qc::Trace tr;
+    const qc::Output o = qc::evaluate(v.input(), qc::Profile{}, &tr);
+    s.traces.push_back(tr);
     qv::Result r;
     r.id = v.id;
     r.words = o.words;
@@ -90,7 +97,7 @@ const Set& get_set(std::int64_t which) {
   return s;
 }
 
-enum class Job { kCore, kReferenceA, kAnalyze, kJudge };
+enum class Job { kCore, kReferenceA, kAnalyze, kJudge, kBound, kBoundTraced };
 
 void run(benchmark::State& state, Job job, bool force_exact) {
   const Set& s = get_set(state.range(0));
@@ -122,6 +129,19 @@ void run(benchmark::State& state, Job job, bool force_exact) {
           benchmark::DoNotOptimize(j.cls);
           break;
         }
+        case Job::kBound: {
+          const qo::VectorBounds b = qo::bound(v, s.traces[i], opt.profile);
+          benchmark::DoNotOptimize(b.t);
+          break;
+        }
+        case Job::kBoundTraced: {
+          qc::Trace tr;
+          const qc::Output o = qc::evaluate(v.input(), opt.profile, &tr);
+          benchmark::DoNotOptimize(o);
+          const qo::VectorBounds b = qo::bound(v, tr, opt.profile);
+          benchmark::DoNotOptimize(b.t);
+          break;
+        }
       }
     }
   }
@@ -140,6 +160,8 @@ void BM_Core(benchmark::State& st) { run(st, Job::kCore, false); }
 void BM_ReferenceA(benchmark::State& st) { run(st, Job::kReferenceA, false); }
 void BM_Analyze(benchmark::State& st) { run(st, Job::kAnalyze, false); }
 void BM_Judge(benchmark::State& st) { run(st, Job::kJudge, false); }
+void BM_Bound(benchmark::State& st) { run(st, Job::kBound, false); }
+void BM_BoundTraced(benchmark::State& st) { run(st, Job::kBoundTraced, false); }
 void BM_ReferenceAExact(benchmark::State& st) { run(st, Job::kReferenceA, true); }
 void BM_AnalyzeExact(benchmark::State& st) { run(st, Job::kAnalyze, true); }
 void BM_JudgeExact(benchmark::State& st) { run(st, Job::kJudge, true); }
@@ -148,6 +170,8 @@ BENCHMARK(BM_Core)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReferenceA)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Analyze)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Judge)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Bound)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BoundTraced)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReferenceAExact)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_AnalyzeExact)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_JudgeExact)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);

@@ -11,4 +11,5 @@ endfunction()
 
 quadcheck_add_proptest(proptest_invariance property invariance_test.cpp)
 quadcheck_add_proptest(proptest_model property model_test.cpp)
+quadcheck_add_proptest(proptest_bounds property bounds_test.cpp)
 quadcheck_add_proptest(proptest_regressions unit regressions_test.cpp)
