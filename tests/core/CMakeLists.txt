@@ -34,3 +34,10 @@ quadcheck_add_test(NAME core_listing_crosscheck_test
   SOURCES listing_crosscheck_test.cpp
   LIBS quadcheck::core quadcheck::listing_lp64 quadcheck::listing_int32
   LABELS unit)
+
+# No allocation per call: the global operator new is counted in this
+# executable alone (replacing it is allowed under ASan too: malloc/free pair up).
+quadcheck_add_test(NAME core_no_allocation_test
+  SOURCES no_allocation_test.cpp
+  LIBS quadcheck::core
+  LABELS unit)
