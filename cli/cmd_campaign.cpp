@@ -5,6 +5,7 @@
 // profile's results against the oracle (the same job as `quadcheck judge`)
 // and prints the default profile's class table and every profile's count of
 // unexplained vectors.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -18,6 +19,7 @@
 #include "progress.hpp"
 #include "quadcheck/core/kernel.hpp"
 #include "quadcheck/core/profile.hpp"
+#include "quadcheck/reports/picture.hpp"
 #include "quadcheck/reports/profiles.hpp"
 #include "quadcheck/vectors/generate.hpp"
 #include "quadcheck/vectors/io.hpp"
@@ -42,6 +44,33 @@ void generate_default(const std::string& path, std::uint64_t seed) {
   qv::VectorWriter w(path, qv::make_provenance("vectors", std::string(fam.name), seed, fam.params_json(opt)));
   fam.generate(opt, [&](const qv::Vector& v) { w.write(v); });
   w.commit();
+}
+
+// One SVG per camera scene of the vector set: class and t error per pixel,
+// from the judgements of `profile`. Returns the files written, comma-separated.
+std::string draw_pictures(const std::string& dir, const std::string& profile) {
+  reports::ImagePicture pic;
+  std::ifstream in((fs::path(dir) / ("judgements-" + profile + ".jsonl")).string());
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto j = nlohmann::json::parse(line);
+    if (!j.contains("id")) continue;  // the provenance header
+    const auto pix = reports::parse_pixel_id(j.at("id").get<std::string>());
+    if (!pix) continue;
+    const auto& bits = j.at("vs_exact").at("bits");
+    pic.add(*pix, j.at("class").get<std::string>(), bits.at(0).is_number() ? bits.at(0).get<double>() : 32.0);
+  }
+  std::string written;
+  for (const auto& scene : pic.scenes()) {
+    std::string file = scene;
+    std::replace(file.begin(), file.end(), '/', '_');
+    const fs::path path = fs::path(dir) / ("picture-" + file + "-" + profile + ".svg");
+    qv::AtomicWriter w(path.string());
+    w.write(pic.svg(scene, "quadcheck campaign: " + scene + ", core model under " + profile));
+    w.commit();
+    written += (written.empty() ? "" : ", ") + path.filename().string();
+  }
+  return written;
 }
 
 int run_campaign(const CampaignArgs& a) {
@@ -126,7 +155,10 @@ int run_campaign(const CampaignArgs& a) {
     std::printf("%-18s %10llu  %s\n", names[k].c_str(),
                 static_cast<unsigned long long>(sj.at("unexplained").get<std::uint64_t>()), classes.c_str());
   }
-  std::printf("\nResults, judgements and summaries are in %s/\n", a.out_dir.c_str());
+  const auto pictures = draw_pictures(a.out_dir, names.front());
+  std::printf("\nResults, judgements and summaries are in %s/", a.out_dir.c_str());
+  if (!pictures.empty()) std::printf("; pictures: %s", pictures.c_str());
+  std::printf("\n");
   if (unexplained)
     std::fprintf(stderr, "quadcheck campaign: WARNING: %llu unexplained judgements (an oracle or core bug)\n",
                  static_cast<unsigned long long>(unexplained));

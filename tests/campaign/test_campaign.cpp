@@ -14,6 +14,7 @@
 
 #include "quadcheck/core/float_bits.hpp"
 #include "quadcheck/core/profile.hpp"
+#include "quadcheck/reports/picture.hpp"
 #include "quadcheck/vectors/io.hpp"
 
 namespace fs = std::filesystem;
@@ -127,6 +128,40 @@ TEST_F(Campaign, OddReadFlipsExactlyTheNormalOfEveryHit) {
     }
   }
   EXPECT_TRUE(found);
+}
+
+// One picture per camera scene, one cell per ray in each of its two panels.
+TEST_F(Campaign, DrawsEveryCameraScene) {
+  ASSERT_EQ(rc_, 0);
+  std::map<std::string, std::size_t> rays;  // scene -> rays in the vector file
+  {
+    qv::VectorReader r((dir_ / "vectors.jsonl").string());
+    qv::Vector v;
+    while (r.next(v))
+      if (const auto p = quadcheck::reports::parse_pixel_id(v.id)) ++rays[p->scene];
+  }
+  ASSERT_FALSE(rays.empty());
+  for (const auto& [scene, n] : rays) {
+    const fs::path svg = dir_ / ("picture-" + scene + "-intended.svg");
+    ASSERT_TRUE(fs::exists(svg)) << svg;
+    const std::string text = slurp(svg);
+    EXPECT_EQ(text.rfind("<svg", 0), 0u);
+    std::size_t cells = 0;
+    for (auto at = text.find("<title>r"); at != std::string::npos; at = text.find("<title>r", at + 1)) ++cells;
+    EXPECT_EQ(cells, 2 * n) << scene;
+  }
+}
+
+TEST(PictureIds, ParsesOnlyPixelIds) {
+  const auto p = quadcheck::reports::parse_pixel_id("scene-a/r03c17");
+  ASSERT_TRUE(p.has_value());
+  EXPECT_EQ(p->scene, "scene-a");
+  EXPECT_EQ(p->row, 3);
+  EXPECT_EQ(p->col, 17);
+  EXPECT_EQ(quadcheck::reports::parse_pixel_id("a/b/r1c2")->scene, "a/b");
+  for (const char* bad : {"r01c02", "scene/r01", "scene/x01c02", "scene/r01c", "scene/rc02", "scene/r-1c02",
+                          "scene/r01c02x", "/r01c02"})
+    EXPECT_FALSE(quadcheck::reports::parse_pixel_id(bad).has_value()) << bad;
 }
 
 TEST(CampaignInput, MissingVectorFileIsBadInputAndLeavesNoResults) {
