@@ -43,6 +43,8 @@ struct ArithPolicy {
 
   // A buffer word as an operator core sees it.
   static float load(float x) { return flush(x); }
+  // A literal of the listing (2, 4, 0.5F, 1.5F: all normal, nothing to flush).
+  static constexpr float constant(float c) { return c; }
 
   static float flush(float x) {
     if constexpr (S == Subnormals::kFlushToZero) {

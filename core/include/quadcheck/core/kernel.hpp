@@ -125,54 +125,74 @@ inline bool above_epsilon(float t, EpsCompare eps) {  // `t > 0.0008`
 
 // ---- One quadric: the body of the first loop -------------------------------
 
-// Returns t_finals[x]. `q` points at the quadric's ten coefficients.
-template <typename A>
-inline float quad_candidate(const float* q, const Ray& ray, EpsCompare eps, QuadTrace* tr) {
+template <typename V>
+struct Quadratic {
+  V A, B, C;
+};
+
+// A, B and C of the listing, operation for operation. `Ops` supplies the
+// arithmetic: load(float) for a buffer word, constant(float) for a literal of
+// the listing, add and mul; its values may be floats (the model) or any type
+// that carries a float with more (the error bounds replay this very code, so
+// the evaluation order exists once).
+template <typename Ops>
+inline auto quadratic(const float* q, const Ray& ray) {
   using namespace layout;
-  const float px = A::load(ray.origin[0]), py = A::load(ray.origin[1]), pz = A::load(ray.origin[2]);
-  const float dx = A::load(ray.direction[0]), dy = A::load(ray.direction[1]),
-              dz = A::load(ray.direction[2]);
-  const float a = A::load(q[kA]), b = A::load(q[kB]), c = A::load(q[kC]), d = A::load(q[kD]),
-              e = A::load(q[kE]);
-  const float f = A::load(q[kF]), g = A::load(q[kG]), h = A::load(q[kH]), i = A::load(q[kI]),
-              j = A::load(q[kJ]);
-  const float two = A::from_int(2);
-  const float four = A::from_int(4);
-  auto mul3 = [](float x, float y, float z) { return A::mul(A::mul(x, y), z); };
+  using V = decltype(Ops::load(0.0F));
+  const V px = Ops::load(ray.origin[0]), py = Ops::load(ray.origin[1]), pz = Ops::load(ray.origin[2]);
+  const V dx = Ops::load(ray.direction[0]), dy = Ops::load(ray.direction[1]),
+          dz = Ops::load(ray.direction[2]);
+  const V a = Ops::load(q[kA]), b = Ops::load(q[kB]), c = Ops::load(q[kC]), d = Ops::load(q[kD]),
+          e = Ops::load(q[kE]);
+  const V f = Ops::load(q[kF]), g = Ops::load(q[kG]), h = Ops::load(q[kH]), i = Ops::load(q[kI]),
+          j = Ops::load(q[kJ]);
+  const V two = Ops::constant(2.0F);  // the int 2, converted
+  auto mul3 = [](const V& x, const V& y, const V& z) { return Ops::mul(Ops::mul(x, y), z); };
 
   // A = (a*dx*dx) + (2*b*dx*dy) + (2*c*dx*dz) + (e*dy*dy) + (2*f*dy*dz) + (h*dz*dz)
-  float Aq = mul3(a, dx, dx);
-  Aq = A::add(Aq, mul3(A::mul(two, b), dx, dy));
-  Aq = A::add(Aq, mul3(A::mul(two, c), dx, dz));
-  Aq = A::add(Aq, mul3(e, dy, dy));
-  Aq = A::add(Aq, mul3(A::mul(two, f), dy, dz));
-  Aq = A::add(Aq, mul3(h, dz, dz));
+  V Aq = mul3(a, dx, dx);
+  Aq = Ops::add(Aq, mul3(Ops::mul(two, b), dx, dy));
+  Aq = Ops::add(Aq, mul3(Ops::mul(two, c), dx, dz));
+  Aq = Ops::add(Aq, mul3(e, dy, dy));
+  Aq = Ops::add(Aq, mul3(Ops::mul(two, f), dy, dz));
+  Aq = Ops::add(Aq, mul3(h, dz, dz));
 
   // B = 2 * ((a*px*dx) + (b*(px*dy + dx*py)) + (c*(px*dz + dx*pz)) + (d*dx)
   //        + (e*py*dy) + (f*(py*dz + dy*pz)) + (g*dy) + (h*pz*dz) + (i*dz))
-  float s = mul3(a, px, dx);
-  s = A::add(s, A::mul(b, A::add(A::mul(px, dy), A::mul(dx, py))));
-  s = A::add(s, A::mul(c, A::add(A::mul(px, dz), A::mul(dx, pz))));
-  s = A::add(s, A::mul(d, dx));
-  s = A::add(s, mul3(e, py, dy));
-  s = A::add(s, A::mul(f, A::add(A::mul(py, dz), A::mul(dy, pz))));
-  s = A::add(s, A::mul(g, dy));
-  s = A::add(s, mul3(h, pz, dz));
-  s = A::add(s, A::mul(i, dz));
-  const float Bq = A::mul(two, s);
+  V s = mul3(a, px, dx);
+  s = Ops::add(s, Ops::mul(b, Ops::add(Ops::mul(px, dy), Ops::mul(dx, py))));
+  s = Ops::add(s, Ops::mul(c, Ops::add(Ops::mul(px, dz), Ops::mul(dx, pz))));
+  s = Ops::add(s, Ops::mul(d, dx));
+  s = Ops::add(s, mul3(e, py, dy));
+  s = Ops::add(s, Ops::mul(f, Ops::add(Ops::mul(py, dz), Ops::mul(dy, pz))));
+  s = Ops::add(s, Ops::mul(g, dy));
+  s = Ops::add(s, mul3(h, pz, dz));
+  s = Ops::add(s, Ops::mul(i, dz));
+  const V Bq = Ops::mul(two, s);
 
   // C = (a*px*px) + (2*b*px*py) + (2*c*px*pz) + (2*d*px) + (e*py*py)
   //   + (2*f*py*pz) + (2*g*py) + (h*pz*pz) + (2*i*pz) + (j)
-  float Cq = mul3(a, px, px);
-  Cq = A::add(Cq, mul3(A::mul(two, b), px, py));
-  Cq = A::add(Cq, mul3(A::mul(two, c), px, pz));
-  Cq = A::add(Cq, A::mul(A::mul(two, d), px));
-  Cq = A::add(Cq, mul3(e, py, py));
-  Cq = A::add(Cq, mul3(A::mul(two, f), py, pz));
-  Cq = A::add(Cq, A::mul(A::mul(two, g), py));
-  Cq = A::add(Cq, mul3(h, pz, pz));
-  Cq = A::add(Cq, A::mul(A::mul(two, i), pz));
-  Cq = A::add(Cq, j);
+  V Cq = mul3(a, px, px);
+  Cq = Ops::add(Cq, mul3(Ops::mul(two, b), px, py));
+  Cq = Ops::add(Cq, mul3(Ops::mul(two, c), px, pz));
+  Cq = Ops::add(Cq, Ops::mul(Ops::mul(two, d), px));
+  Cq = Ops::add(Cq, mul3(e, py, py));
+  Cq = Ops::add(Cq, mul3(Ops::mul(two, f), py, pz));
+  Cq = Ops::add(Cq, Ops::mul(Ops::mul(two, g), py));
+  Cq = Ops::add(Cq, mul3(h, pz, pz));
+  Cq = Ops::add(Cq, Ops::mul(Ops::mul(two, i), pz));
+  Cq = Ops::add(Cq, j);
+  return Quadratic<V>{Aq, Bq, Cq};
+}
+
+// Returns t_finals[x]. `q` points at the quadric's ten coefficients.
+template <typename A>
+inline float quad_candidate(const float* q, const Ray& ray, EpsCompare eps, QuadTrace* tr) {
+  const Quadratic<float> abc = quadratic<A>(q, ray);
+  const float Aq = abc.A, Bq = abc.B, Cq = abc.C;
+  const float two = A::from_int(2);
+  const float four = A::from_int(4);
+  auto mul3 = [](float x, float y, float z) { return A::mul(A::mul(x, y), z); };
 
   auto record = [&](Branch br, float disc, float ds, float t0, float t1, float tf) {
     if (tr) *tr = QuadTrace{Aq, Bq, Cq, disc, ds, t0, t1, tf, br};
