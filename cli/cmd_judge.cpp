@@ -9,9 +9,11 @@
 #include <algorithm>
 #include <atomic>
 #include <cinttypes>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -65,6 +67,62 @@ json metrics_json(const qo::Metrics& m) {
   return o;
 }
 
+// A bound or ratio as JSON: a number, "inf" (no finite bound), or null (NaN:
+// not defined).
+json num_json(double x) {
+  if (x != x) return nullptr;
+  if (x == std::numeric_limits<double>::infinity()) return "inf";
+  return x;
+}
+
+// {"t": x, "point": [..], "normal": [..]} of three getters.
+template <typename F>
+json fields_json(F&& get) {
+  json o;
+  o["t"] = num_json(get(0, 0));
+  json p = json::array(), n = json::array();
+  for (std::size_t k = 0; k < 3; ++k) p.push_back(num_json(get(1, k)));
+  for (std::size_t k = 0; k < 3; ++k) n.push_back(num_json(get(2, k)));
+  o["point"] = std::move(p);
+  o["normal"] = std::move(n);
+  return o;
+}
+
+// The bound beside the measured error (docs/oracle.md, "quadcheck judge").
+void bound_fields(json& o, const qo::Judgement& j) {
+  if (!j.bound_applies) {
+    o["bound"] = nullptr;
+    o["bound_reason"] = j.bound_reason;
+    o["error"] = nullptr;
+    o["error_to_bound"] = nullptr;
+    o["at_risk"] = nullptr;
+    o["bound_bug"] = nullptr;
+    return;
+  }
+  const qo::VectorBounds& b = j.bounds;
+  if (b.index >= 0) {
+    o["bound"] = fields_json([&](int f, std::size_t k) { return f == 0 ? b.t : f == 1 ? b.point[k] : b.normal[k]; });
+  } else {
+    o["bound"] = json::object();  // a miss: no t, point or normal
+  }
+  const qo::HitCheck& h = j.hit_errors;
+  if (h.same_hit) {
+    o["error"] = fields_json([&](int f, std::size_t k) {
+      const qo::FieldCheck& c = f == 0 ? h.t : f == 1 ? h.point[k] : h.normal[k];
+      return c.defined ? c.observed : std::numeric_limits<double>::quiet_NaN();
+    });
+    o["error_to_bound"] = fields_json(
+        [&](int f, std::size_t k) { return f == 0 ? j.ratio_t : f == 1 ? j.ratio_point[k] : j.ratio_normal[k]; });
+  } else {
+    o["error"] = nullptr;  // a miss, or the kernel's hit is not (a)'s
+    o["error_to_bound"] = nullptr;
+  }
+  json r = json::array();
+  for (const qo::AtRisk& a : b.at_risk) r.push_back({{"decision", qo::decision_name(a.decision)}, {"quad", a.quad}});
+  o["at_risk"] = std::move(r);
+  o["bound_bug"] = j.bound_bug ? json(j.bound_bug_reason) : json(nullptr);
+}
+
 // One output line for a judged vector.
 std::string judgement_line(const std::string& id, const qo::Judgement& j) {
   json o;
@@ -99,6 +157,7 @@ std::string judgement_line(const std::string& id, const qo::Judgement& j) {
   o["exact_quads"] = exact_quads;
   o["vs_exact"] = metrics_json(j.vs_exact);
   o["vs_geometric"] = metrics_json(j.vs_geometric);
+  bound_fields(o, j);
   o["explanation"] = j.explanation;
   return o.dump(-1, ' ', false, json::error_handler_t::replace);
 }
@@ -110,6 +169,8 @@ struct Brief {
   bool both_hit_a = false, both_hit_b = false;
   std::uint64_t t_ulps = 0, point_ulps = 0;
   double bits_a = 0, bits_b = 0;
+  bool bound_applies = false, has_ratio = false, at_risk = false, bound_bug = false;
+  double worst_ratio = 0;
 };
 
 Brief brief_of(const qo::Judgement& j) {
@@ -126,6 +187,11 @@ Brief brief_of(const qo::Judgement& j) {
     b.bits_a = j.vs_exact.max_bits;
   }
   if (b.both_hit_b) b.bits_b = j.vs_geometric.max_bits;
+  b.bound_applies = j.bound_applies;
+  b.has_ratio = j.bound_applies && j.hit_errors.same_hit;
+  b.worst_ratio = b.has_ratio ? j.worst_ratio : 0.0;
+  b.at_risk = j.bound_applies && j.bounds.any_at_risk();
+  b.bound_bug = j.bound_bug;
   return b;
 }
 
@@ -136,15 +202,24 @@ struct ClassStats {
   double worst_bits = 0, worst_bits_geometric = 0;
   std::string example;   // the first vector of the class
   std::string worst_id;  // the first vector with worst_bits (when with_hit > 0)
+  std::uint64_t bounded = 0;    // vectors where the bound applies
+  std::uint64_t with_ratio = 0; // ... and an error sits beside it (the kernel's hit is (a)'s)
+  double worst_ratio = 0;       // the largest error / bound (<= 1 unless a bound bug)
+  std::string worst_ratio_id;
+  std::uint64_t at_risk = 0;    // vectors with a decision at risk
+  std::uint64_t bound_bugs = 0;
 };
 
 struct Summary {
   std::array<ClassStats, qo::kClassCount> cls;
   std::array<std::uint64_t, qo::kClassCount> rounding{}, geometry{};
   std::uint64_t vectors = 0;
+  std::uint64_t bound_bugs = 0;
+  std::string first_bound_bug;
 
   void add(const std::string& id, const Brief& b) {
     ++vectors;
+    if (b.bound_bug && bound_bugs++ == 0) first_bound_bug = id;
     ++rounding[static_cast<std::size_t>(b.rounding)];
     ++geometry[static_cast<std::size_t>(b.geometry)];
     ClassStats& s = cls[static_cast<std::size_t>(b.cls)];
@@ -158,6 +233,13 @@ struct Summary {
       s.worst_point_ulps = std::max(s.worst_point_ulps, b.point_ulps);
     }
     if (b.both_hit_b) s.worst_bits_geometric = std::max(s.worst_bits_geometric, b.bits_b);
+    s.bounded += b.bound_applies;
+    if (b.has_ratio && (s.with_ratio++ == 0 || b.worst_ratio > s.worst_ratio)) {
+      s.worst_ratio = std::max(s.worst_ratio, b.worst_ratio);
+      s.worst_ratio_id = id;
+    }
+    s.at_risk += b.at_risk;
+    s.bound_bugs += b.bound_bug;
   }
   std::uint64_t unexplained() const { return cls[static_cast<std::size_t>(qo::Class::kUnexplained)].count; }
 };
@@ -180,6 +262,7 @@ json summary_json(const JudgeArgs& a, const core::Profile& prof, const std::stri
   o["profile_spec"] = core::to_spec(prof);
   o["vectors"] = s.vectors;
   o["unexplained"] = s.unexplained();
+  o["bound_bugs"] = s.bound_bugs;
   json classes = json::array();
   for (std::size_t k = 0; k < qo::kClassCount; ++k) {
     const ClassStats& cs = s.cls[k];
@@ -194,6 +277,12 @@ json summary_json(const JudgeArgs& a, const core::Profile& prof, const std::stri
     r["worst_bits_geometric"] = cs.worst_bits_geometric;
     r["example"] = cs.example;
     r["worst_id"] = cs.with_hit ? json(cs.worst_id) : json(nullptr);
+    r["bounded"] = cs.bounded;
+    r["with_error_to_bound"] = cs.with_ratio;
+    r["worst_error_to_bound"] = cs.with_ratio ? num_json(cs.worst_ratio) : json(nullptr);
+    r["worst_error_to_bound_id"] = cs.with_ratio ? json(cs.worst_ratio_id) : json(nullptr);
+    r["at_risk"] = cs.at_risk;
+    r["bound_bugs"] = cs.bound_bugs;
     classes.push_back(std::move(r));
   }
   o["classes"] = std::move(classes);
@@ -218,15 +307,24 @@ void print_table(const JudgeArgs& a, const core::Profile& prof, const std::strin
                  const qo::Counters& c, const std::string& sidecar) {
   std::printf("quadcheck judge: %" PRIu64 " vectors, backend %s, profile %s\n", s.vectors, backend.c_str(),
               core::profile_name(prof).c_str());
-  std::printf("%-32s %9s %9s %10s %8s %8s  %s\n", "class", "count", "t ulps", "point ulps", "bits(a)", "bits(b)",
-              "example");
+  std::printf("%-32s %9s %9s %10s %8s %8s %9s %8s  %s\n", "class", "count", "t ulps", "point ulps", "bits(a)",
+              "bits(b)", "err/bound", "at risk", "example");
   for (std::size_t k = 0; k < qo::kClassCount; ++k) {
     const ClassStats& cs = s.cls[k];
     if (cs.count == 0) continue;
     const std::string tu = cs.with_hit ? ulps_text(cs.worst_t_ulps) : "-";
     const std::string pu = cs.with_hit ? ulps_text(cs.worst_point_ulps) : "-";
-    std::printf("%-32s %9" PRIu64 " %9s %10s %8.2f %8.2f  %s\n", qo::class_name(static_cast<qo::Class>(k)),
-                cs.count, tu.c_str(), pu.c_str(), cs.worst_bits, cs.worst_bits_geometric, cs.example.c_str());
+    // Rounded down below 1 (0.9999 shows 0.999, never 1), so that "1" or more is a bound bug.
+    char ratio[32] = "-";
+    if (cs.with_ratio && cs.worst_ratio < 1)
+      std::snprintf(ratio, sizeof ratio, "%.3f", std::floor(cs.worst_ratio * 1000) / 1000);
+    else if (cs.with_ratio)
+      std::snprintf(ratio, sizeof ratio, "%.3g!", cs.worst_ratio);
+    char risk[32] = "-";
+    if (cs.bounded) std::snprintf(risk, sizeof risk, "%" PRIu64, cs.at_risk);
+    std::printf("%-32s %9" PRIu64 " %9s %10s %8.2f %8.2f %9s %8s  %s\n", qo::class_name(static_cast<qo::Class>(k)),
+                cs.count, tu.c_str(), pu.c_str(), cs.worst_bits, cs.worst_bits_geometric, ratio, risk,
+                cs.example.c_str());
   }
   auto share = [](std::uint64_t fast, std::uint64_t exact) {
     const std::uint64_t n = fast + exact;
@@ -241,6 +339,12 @@ void print_table(const JudgeArgs& a, const core::Profile& prof, const std::strin
                 s.cls[static_cast<std::size_t>(qo::Class::kUnexplained)].example.c_str());
   else
     std::printf("unexplained: 0\n");
+  if (s.bound_bugs)
+    std::printf("BOUND BUGS: %" PRIu64 " vectors (an error above its rigorous bound, or a flipped decision not "
+                "flagged at risk; first: %s)\n",
+                s.bound_bugs, s.first_bound_bug.c_str());
+  else
+    std::printf("bound bugs: 0 (every error <= its bound, every flip flagged at risk)\n");
   std::printf("judgements: %s; summary: %s\n", a.out.c_str(), sidecar.c_str());
 }
 
@@ -426,6 +530,14 @@ int run_judge(const JudgeArgs& a) {
                  summary.unexplained(), summary.cls[static_cast<std::size_t>(qo::Class::kUnexplained)].example.c_str());
     if (a.fail_on_unexplained) return kExitFailed;
   }
+  if (summary.bound_bugs) {
+    std::fprintf(stderr,
+                 "quadcheck judge: WARNING: %" PRIu64
+                 " vectors with a BOUND BUG (error above the rigorous bound, or a flip not flagged at risk): "
+                 "an oracle bug, please report (first: %s)\n",
+                 summary.bound_bugs, summary.first_bound_bug.c_str());
+    if (a.fail_on_unexplained) return kExitFailed;
+  }
   return kExitOk;
 }
 
@@ -449,10 +561,12 @@ void register_judge(CLI::App& app) {
   cmd->add_option("--batch", args->batch, "Vectors read and judged at a time (bounds memory)")
       ->capture_default_str();
   cmd->add_flag("--fail-on-unexplained", args->fail_on_unexplained,
-                "Exit 1 when a vector is UNEXPLAINED (default: exit 0 with a warning)");
+                "Exit 1 when a vector is UNEXPLAINED or has a bound bug (default: exit 0 with a warning)");
   cmd->footer(
       "Prints a per-class summary table on stdout (count, worst ULPs of t and of the point and worst bits "
-      "against the exact-arithmetic kernel (a), worst bits against the geometric truth (b), one example id).\n"
+      "against the exact-arithmetic kernel (a), worst bits against the geometric truth (b), the worst ratio of "
+      "the error to its rigorous bound (<= 1; above is a bound bug), the vectors with a decision at risk, one "
+      "example id).\n"
       "Exit status 0 when it ran, whatever it found (an UNEXPLAINED vector, an oracle or core bug, is a "
       "warning on stderr and in the summary; --fail-on-unexplained makes it 1); 2 on bad input (one line "
       "FILE:LINE: what) with no output file written.");

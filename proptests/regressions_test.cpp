@@ -150,3 +150,31 @@ TEST(Regressions, PowerOfTwoScalingHiddenUnderflow) {
   std::printf("original: %s\nscaled: %s\n", name(v).c_str(), name(w).c_str());
   EXPECT_EQ(cls(w), qo::Class::kRoundingOnly);
 }
+
+TEST(Regressions, FilteredReferencePointDoubleUnderCancellation) {
+  // Found by Bounds.HitPointOnSurfaceWithinBound (proptests/bounds_test.cpp):
+  // p_x = o_x + t d_x = -2^-21 + 524286.4375... * 2^-40 cancels 19 bits. On
+  // the filtered path Reference::point[0] is the midpoint of an interval that
+  // rounds to one float (the word is right) but is -0x1.9p-40, 2^-37.5
+  // relative from the exact -0x1.8ffffffff7748p-40: oracle.hpp's "doubles
+  // within 2^-40 relative" does not hold there. The exact path's double is
+  // the nearest one. Asserted: the words of both paths are identical and
+  // correct; the exact path's double is the nearest; the filtered double is
+  // within one float ulp (all the filtered path guarantees).
+  const qv::Vector v = parse(
+      R"({"id":"p","num_quads":1,"ray":["0xB5000000","0xB5000000","0xB5000000","0x2B800000","0xAC800000","0xAC800000"],"quads":[["0x8E800000","0x8E800000","0x8E800000","0x8E800000","0x8D800000","0x8D800000","0x00000000","0x0D800000","0x00000000","0x00000000"]]})");
+  qo::Options exact;
+  exact.force_exact = true;
+  const qo::Reference fast = qo::reference(v, qo::Which::kExactKernel);
+  const qo::Reference slow = qo::reference(v, qo::Which::kExactKernel, exact);
+  ASSERT_EQ(fast.index, 0);
+  ASSERT_EQ(slow.index, 0);
+  for (std::size_t k = 0; k < core::layout::kOutWords; ++k)
+    EXPECT_EQ(core::bits(fast.words[k]), core::bits(slow.words[k])) << "word " << k;
+  EXPECT_EQ(core::bits(slow.words[1]), 0xABC80000u);  // float(-0x1.8ffffffff7748p-40) = -0x1.9p-40
+  EXPECT_EQ(slow.point[0], -0x1.8ffffffff7748p-40);
+  const double rel = std::fabs(fast.point[0] - slow.point[0]) / std::fabs(slow.point[0]);
+  std::printf("filtered point[0] %a, exact %a, relative difference %.3g (2^%.1f)\n", fast.point[0], slow.point[0],
+              rel, std::log2(rel));
+  EXPECT_LE(rel, 0x1p-23);
+}

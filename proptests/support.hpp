@@ -84,6 +84,17 @@ void run_property(Fn&& fn, int cases) {
     const int n = result.template get<SuccessResult>().numSuccess;
     ::testing::Test::RecordProperty("cases", n);
     std::printf("%s: %d cases passed\n", md.id.c_str(), n);
+    // The RC_TAG / RC_CLASSIFY distribution, most frequent first.
+    const auto& dist = result.template get<SuccessResult>().distribution;
+    std::vector<std::pair<int, std::string>> rows;
+    for (const auto& [tags, count] : dist) {
+      if (tags.empty()) continue;
+      std::string t;
+      for (const auto& tag : tags) t += (t.empty() ? "" : ", ") + tag;
+      rows.emplace_back(count, t);
+    }
+    std::sort(rows.rbegin(), rows.rend());
+    for (const auto& [count, t] : rows) std::printf("  %6.2f%% %s\n", 100.0 * count / std::max(1, n), t.c_str());
     return;
   }
   if (result.template is<FailureResult>()) {

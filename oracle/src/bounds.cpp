@@ -25,11 +25,28 @@
 //   add: ex + ey
 //   div: (ep + |p^| eq / |q^|) / L,  L = |q^| - eq > 0 (else no bound)
 //   sqrt: min(sqrt(ex), ex / (sqrt(x^) + sqrt(max(0, x^ - ex))))
-// Every double operation on the (nonnegative) bounds is rounded to nearest and
-// then moved up one ulp (next_up; down for the few lower bounds), which is
-// valid in the whole double range, subnormals included; an operation with an
-// exactly zero operand is exact and is not moved. So each bound is >= the
-// real-number bound it stands for: never too small.
+// Every double operation on the (nonnegative) bounds is rounded to nearest
+// (no directed rounding, no branches); soundness comes from one safety factor
+// applied where a bound is stored or consumed (fix(), below):
+//  * RN of a sum, quotient or square root of nonnegative doubles is >= the
+//    exact result times (1 - 2^-53) (sums never underflow: a subnormal sum is
+//    exact);
+//  * products and quotients may underflow, so umul/udiv add
+//    min(operands, 2^-1074): 0 when an operand is exactly 0 (an exact zero
+//    stays exactly zero), else 2^-1074, which covers the at most 2^-1075 lost
+//    to underflow (and is absorbed by rounding when the result is normal);
+//    Ops::mul's three products share one floor 2 min(ex + ey, 2^-1074);
+//  * so a value computed through at most D roundings is >= the real-number
+//    bound times (1 - 2^-53)^D, and fix(e) = RN(e (1 + 2^-40)) + min(e, 2^-1074)
+//    is >= the real-number bound for D < 2^12 (every chain here is a few
+//    hundred roundings long: one quadric, then the hit from its fixed t bound);
+//  * a NaN (0 * inf) becomes +inf in fix(); every threshold test, lower bound
+//    (|q^| - eq, x^ - ex) and output uses fixed values. The few lower bounds
+//    are rounded down with next_down.
+// The local errors stay exact (mul) or one rounding (add's Fast2Sum residual,
+// div's numerator), counted in D. The previous version moved every result up
+// one ulp with a branch for exact zeros (2.2-2.7x slower; docs/error-analysis.md,
+// "Cost").
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -95,22 +112,22 @@ using detail::next_up;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Upward-rounded operations on nonnegative bounds (inf allowed). An exactly
-// zero operand makes the operation exact.
-inline double uadd(double a, double b) {
-  if (a == 0) return b;
-  if (b == 0) return a;
-  return next_up(a + b);
+// Round-to-nearest operations on nonnegative bounds (inf allowed), branch
+// free (see the header: each is >= the exact result times (1 - 2^-53); fix()
+// makes a chain of them an upper bound). min() as a < b ? a : b (minsd).
+constexpr double kTiny = 0x1p-1074;
+inline double dmin(double a, double b) { return a < b ? a : b; }
+inline double uadd(double a, double b) { return a + b; }
+inline double umul(double a, double b) { return a * b + dmin(dmin(a, b), kTiny); }
+inline double udiv(double a, double b) { return a / b + dmin(a, kTiny); }  // b > 0, a lower bound of the divisor
+inline double usqrt(double a) { return std::sqrt(a); }
+// The safety factor: >= the real-number bound for a chain of < 2^12 roundings;
+// NaN (0 * inf) -> +inf.
+constexpr double kSafety = 1 + 0x1p-40;
+inline double fix(double e) {
+  const double r = e * kSafety + dmin(e, kTiny);
+  return r == r ? r : std::numeric_limits<double>::infinity();
 }
-inline double umul(double a, double b) {
-  if (a == 0 || b == 0) return 0;
-  return next_up(a * b);
-}
-inline double udiv(double a, double b) {  // b > 0, a lower bound of the true divisor
-  if (a == 0) return 0;
-  return next_up(a / b);
-}
-inline double usqrt(double a) { return a == 0 ? 0 : next_up(std::sqrt(a)); }
 
 // Enclosure of the exact value x with |x^ - x| <= e.
 inline double lo_of(double x, double e) { return e == 0 ? x : next_down(x - e); }
@@ -126,6 +143,12 @@ struct Fv {
 
 template <typename A>
 struct Ops {
+  // mul, add and sub do not test their result: a non-finite operand makes a
+  // non-finite result, and e is meaningful only while v is finite; fixv()
+  // (at every stored or consumed bound) turns a non-finite v into +inf. div
+  // and sqrt test (x / inf is finite).
+  static double fixv(const Fv& f) { return std::isfinite(f.v) ? fix(f.e) : kInf; }
+
   // A buffer word as the operator cores see it (FTZ: subnormals flushed; the
   // exact value is the unflushed word).
   static Fv ld(float x) {
@@ -134,45 +157,46 @@ struct Ops {
   }
   static Fv k(float c) { return {c, 0.0}; }
 
-  static Fv mul(Fv x, Fv y) {
+  [[gnu::always_inline]] static Fv mul(Fv x, Fv y) {
     const float z = A::mul(x.v, y.v);
-    if (!std::isfinite(z)) return {z, kInf};
     const double d = static_cast<double>(x.v) * static_cast<double>(y.v);  // exact
-    double e = std::fabs(static_cast<double>(z) - d);                      // exact local error
-    if (x.e != 0 || y.e != 0)
-      e = uadd(e, uadd(uadd(umul(std::fabs(static_cast<double>(x.v)), y.e),
-                            umul(std::fabs(static_cast<double>(y.v)), x.e)),
-                       umul(x.e, y.e)));
+    const double loc = std::fabs(static_cast<double>(z) - d);              // exact local error
+    if (x.e == 0 && y.e == 0) return {z, loc};  // exact operands (the usual inputs)
+    // The three products may underflow (each loses < 2^-1075): one floor
+    // 2 min(ex + ey, 2^-1074) = 2^-1073 covers them (ex + ey > 0 here).
+    const double e = loc + (((std::fabs(static_cast<double>(x.v)) * y.e + std::fabs(static_cast<double>(y.v)) * x.e) +
+                             x.e * y.e) +
+                            2 * dmin(x.e + y.e, kTiny));
     return {z, e};
   }
 
   // z = fl(a + b) for the float operands a, b (b already negated for a subtraction).
-  static Fv sum(float z, float a, float b, double ea, double eb) {
-    if (!std::isfinite(z)) return {z, kInf};
+  [[gnu::always_inline]] static Fv sum(float z, float a, float b, double ea, double eb) {
     const double x = a, y = b;
     const double s = x + y;
     const bool xbig = std::fabs(x) >= std::fabs(y);
     const double big = xbig ? x : y, small = xbig ? y : x;
     const double err = small - (s - big);  // x + y = s + err exactly (Fast2Sum)
     const double w = static_cast<double>(z) - s;  // exact
-    const double loc = w == err ? 0.0 : next_up(std::fabs(w - err));
-    return {z, uadd(loc, uadd(ea, eb))};
+    const double loc = std::fabs(w - err);        // one rounding (0 when exact)
+    return {z, loc + (ea + eb)};
   }
-  static Fv add(Fv x, Fv y) { return sum(A::add(x.v, y.v), x.v, y.v, x.e, y.e); }
-  static Fv sub(Fv x, Fv y) { return sum(A::sub(x.v, y.v), x.v, core::negate(y.v), x.e, y.e); }
+  [[gnu::always_inline]] static Fv add(Fv x, Fv y) { return sum(A::add(x.v, y.v), x.v, y.v, x.e, y.e); }
+  [[gnu::always_inline]] static Fv sub(Fv x, Fv y) { return sum(A::sub(x.v, y.v), x.v, core::negate(y.v), x.e, y.e); }
 
   static Fv div(Fv p, Fv q) {
     const float z = A::div(p.v, q.v);
-    if (!std::isfinite(z)) return {z, kInf};
+    if (!std::isfinite(z) || !std::isfinite(q.v)) return {z, kInf};
     const double qa = std::fabs(static_cast<double>(q.v));
     if (!(qa > 0)) return {z, kInf};
     const double r = static_cast<double>(z) * static_cast<double>(q.v);  // exact
-    const double num = std::fabs(static_cast<double>(p.v) - r);
-    double e = num == 0 ? 0.0 : udiv(next_up(num), qa);
+    const double num = std::fabs(static_cast<double>(p.v) - r);            // one rounding
+    double e = udiv(num, qa);
     if (p.e != 0 || q.e != 0) {
-      const double L = q.e == 0 ? qa : next_down(qa - q.e);  // <= |q|
+      const double qe = fix(q.e);
+      const double L = qe == 0 ? qa : next_down(qa - qe);  // <= |q|
       if (!(L > 0)) return {z, kInf};
-      e = uadd(e, udiv(uadd(p.e, udiv(umul(std::fabs(static_cast<double>(p.v)), q.e), qa)), L));
+      e = e + udiv(p.e + udiv(umul(std::fabs(static_cast<double>(p.v)), q.e), qa), L);
     }
     return {z, e};
   }
@@ -181,15 +205,16 @@ struct Ops {
     const float z = A::sqrt(x.v);
     if (!std::isfinite(z)) return {z, kInf};
     const double xv = x.v;
-    if (!(xv > 0)) return {z, usqrt(x.e)};  // +-0
+    if (!(xv > 0)) return {z, usqrt(fix(x.e))};  // +-0
     const double zz = static_cast<double>(z) * static_cast<double>(z) - xv;  // exact (Sterbenz)
     const double sq_lo = next_down(std::sqrt(xv));                           // <= sqrt(x^)
     double e = zz == 0 ? 0.0 : udiv(std::fabs(zz), next_down(static_cast<double>(z) + sq_lo));
     // |sqrt x^ - sqrt x| = |x^ - x| / (sqrt x^ + sqrt x), sqrt x >= sqrt(max(0, x^ - ex)).
     if (x.e != 0) {
-      const double rest = lo_of(xv, x.e);
+      const double xe = fix(x.e);
+      const double rest = lo_of(xv, xe);
       const double den = rest > 0 ? next_down(sq_lo + next_down(std::sqrt(rest))) : sq_lo;
-      e = uadd(e, std::fmin(usqrt(x.e), udiv(x.e, den)));
+      e = e + std::fmin(usqrt(xe), udiv(xe, den));
     }
     return {z, e};
   }
@@ -207,7 +232,7 @@ struct Av {
   float v;
   double c, r;
 };
-inline double av_bound(const Av& a, double E) { return uadd(umul(std::fabs(a.c), E), a.r); }
+inline double av_bound(const Av& a, double E) { return fix(umul(std::fabs(a.c), E) + a.r); }
 
 template <typename A>
 struct AOps {
@@ -235,7 +260,7 @@ struct AOps {
   }
   Av sum(float z, float a, float b, const Av& x, double cy, double ry) const {
     const Fv f = O::sum(z, a, b, 0.0, 0.0);  // the local error alone
-    if (!(f.e < kInf)) return {z, 0.0, kInf};
+    if (!std::isfinite(z) || !(f.e < kInf)) return {z, 0.0, kInf};
     return {z, x.c + cy, uadd(uadd(f.e, uadd(x.r, ry)), coef_err(x.c, cy, 0x1p-52))};
   }
   Av add(const Av& x, const Av& y) const { return sum(A::add(x.v, y.v), x.v, y.v, x, y.c, y.r); }
@@ -276,7 +301,7 @@ QuadOut quad(const float* q, const core::Ray& ray, double eps, core::EpsCompare 
   const Fv a = O::ld(q[kA]), b = O::ld(q[kB]), c = O::ld(q[kC]), d = O::ld(q[kD]), e = O::ld(q[kE]);
   const Fv f = O::ld(q[kF]), g = O::ld(q[kG]), h = O::ld(q[kH]), i = O::ld(q[kI]), j = O::ld(q[kJ]);
   const Fv two = O::k(2.0F), four = O::k(4.0F);
-  auto mul3 = [](Fv x, Fv y, Fv z) { return O::mul(O::mul(x, y), z); };
+  auto mul3 = [](Fv x, Fv y, Fv z) __attribute__((always_inline)) { return O::mul(O::mul(x, y), z); };
 
   // The listing's order, operation for operation (core/kernel.hpp, quad_candidate).
   Fv Aq = mul3(a, dx, dx);
@@ -295,7 +320,8 @@ QuadOut quad(const float* q, const core::Ray& ray, double eps, core::EpsCompare 
   s = O::add(s, O::mul(g, dy));
   s = O::add(s, mul3(h, pz, dz));
   s = O::add(s, O::mul(i, dz));
-  const Fv Bq = O::mul(two, s);
+  Fv Bq = O::mul(two, s);
+  Bq.e = O::fixv(Bq);
 
   Fv Cq = mul3(a, px, px);
   Cq = O::add(Cq, mul3(O::mul(two, b), px, py));
@@ -307,6 +333,8 @@ QuadOut quad(const float* q, const core::Ray& ray, double eps, core::EpsCompare 
   Cq = O::add(Cq, mul3(h, pz, pz));
   Cq = O::add(Cq, O::mul(O::mul(two, i), pz));
   Cq = O::add(Cq, j);
+  // Stored, tested and used from here on: the safe (fixed) bounds.
+  Aq.e = O::fixv(Aq), Cq.e = O::fixv(Cq);
 
   if (!same_float(Aq.v, tr.A) || !same_float(Bq.v, tr.B) || !same_float(Cq.v, tr.C)) mismatch("A, B, C");
 
@@ -323,7 +351,8 @@ QuadOut quad(const float* q, const core::Ray& ray, double eps, core::EpsCompare 
     if (tr.branch != core::Branch::kAZero) mismatch("branch");
     return out;
   }
-  const Fv disc = O::sub(O::mul(Bq, Bq), mul3(four, Aq, Cq));
+  Fv disc = O::sub(O::mul(Bq, Bq), mul3(four, Aq, Cq));
+  disc.e = O::fixv(disc);
   if (!same_float(disc.v, tr.disc)) mismatch("disc");
   qb.disc = disc.e;
   qb.at_risk_disc_sign = risk_lt(disc.v, disc.e, 0.0);
@@ -331,11 +360,13 @@ QuadOut quad(const float* q, const core::Ray& ray, double eps, core::EpsCompare 
     if (tr.branch != core::Branch::kDiscNegative) mismatch("branch");
     return out;
   }
-  const Fv ds = O::sqrt(disc);
+  Fv ds = O::sqrt(disc);
+  ds.e = O::fixv(ds);
   const Fv two_a = O::mul(two, Aq);
   const Fv minus_b{core::negate(Bq.v), Bq.e};
-  const Fv t0 = O::div(O::sub(minus_b, ds), two_a);
-  const Fv t1 = O::div(O::add(minus_b, ds), two_a);
+  Fv t0 = O::div(O::sub(minus_b, ds), two_a);
+  Fv t1 = O::div(O::add(minus_b, ds), two_a);
+  t0.e = O::fixv(t0), t1.e = O::fixv(t1);
   if (!same_float(ds.v, tr.ds) || !same_float(t0.v, tr.t0) || !same_float(t1.v, tr.t1)) mismatch("roots");
   qb.ds = ds.e, qb.t0 = t0.e, qb.t1 = t1.e;
   qb.at_risk_t1_eps = risk_lt(t1.v, t1.e, eps);
@@ -375,8 +406,8 @@ VectorBounds run(const vectors::Vector& v, const core::Trace& tr, const core::Pr
   vb.defined = true;
   vb.quads.reserve(n);
   vb.index = tr.index;
-  std::vector<Fv> cand(n, Fv{0, kNaN});
-  std::vector<char> has(n, 0);
+  std::array<Fv, core::layout::kMaxQuads> cand{};
+  std::array<char, core::layout::kMaxQuads> has{};
   for (std::size_t x = 0; x < n; ++x) {
     QuadOut qo = quad<A>(v.quads[x].data(), v.ray, eps, prof.eps, tr.quads[x]);
     has[x] = qo.has_cand;

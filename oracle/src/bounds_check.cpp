@@ -89,42 +89,15 @@ constexpr std::size_t kRow[3][4] = {{core::layout::kA, core::layout::kB, core::l
 
 }  // namespace
 
-BoundsCheck check(const vectors::Vector& v, const core::Trace& tr, const core::Profile& prof,
-                  const VectorBounds& b) {
-  BoundsCheck bc;
-  if (!b.defined || domain_of(v) != Domain::kOk) return bc;
-  bc.defined = true;
-  const std::size_t n = static_cast<std::size_t>(v.num_quads);
-  std::vector<ExactQuad> ex;
-  ex.reserve(n);
-  bc.quads.resize(n);
-  using core::Branch;
-  for (std::size_t x = 0; x < n; ++x) {
-    ex.push_back(exact_quad(v.quads[x].data(), v.ray));
-    const ExactQuad& e = ex.back();
-    const core::QuadTrace& t = tr.quads[x];
-    const QuadBounds& qb = b.quads[x];
-    auto& f = bc.quads[x];
-    f[0] = check_dy(t.A, qb.A, e.A);
-    f[1] = check_dy(t.B, qb.B, e.B);
-    f[2] = check_dy(t.C, qb.C, e.C);
-    if (t.branch != Branch::kAZero) f[3] = check_dy(t.disc, qb.disc, e.D);
-    const bool roots = t.branch == Branch::kBehind || t.branch == Branch::kNearRoot || t.branch == Branch::kFarRoot;
-    if (roots && sign(e.A) != 0 && sign(e.D) >= 0) {
-      static const Dy one = dy_from_int(1), zero{};
-      f[4] = check_surd(t.ds, qb.ds, Surd{zero, one, one, &e.D});
-      f[5] = check_surd(t.t0, qb.t0, kernel_root(e, true));
-      f[6] = check_surd(t.t1, qb.t1, kernel_root(e, false));
-    }
-  }
+HitCheck check_hit(const vectors::Vector& v, const core::Trace& tr, const core::Profile& prof,
+                   const VectorBounds& b, const Reference& ra) {
   // The hit: the same index and the same root as (a).
+  HitCheck bc;
+  if (!b.defined || domain_of(v) != Domain::kOk) return bc;
+  using core::Branch;
   const int w = tr.index;
-  if (w < 0) return bc;
-  Options opt;
-  opt.profile = prof;
-  const Reference ra = reference(v, Which::kExactKernel, opt);
-  if (ra.index != w) return bc;
-  const ExactQuad& e = ex[static_cast<std::size_t>(w)];
+  if (w < 0 || ra.index != w) return bc;
+  const ExactQuad e = exact_quad(v.quads[static_cast<std::size_t>(w)].data(), v.ray);
   const bool kernel_t0 = tr.quads[static_cast<std::size_t>(w)].branch == Branch::kNearRoot;
   const bool a_pos = sign(e.A) > 0;
   const bool ref_t0 = (ra.candidate == Candidate::kSmaller) == a_pos;
@@ -168,6 +141,46 @@ BoundsCheck check(const vectors::Vector& v, const core::Trace& tr, const core::P
     const float kn = core::with_arith(prof, [&]<typename A>() { return A::mul(tr.gradient[r], tr.mod.result); });
     bc.normal[r] = check_surd(kn, b.normal[r], nr);
   }
+  return bc;
+}
+
+BoundsCheck check(const vectors::Vector& v, const core::Trace& tr, const core::Profile& prof,
+                  const VectorBounds& b) {
+  BoundsCheck bc;
+  if (!b.defined || domain_of(v) != Domain::kOk) return bc;
+  bc.defined = true;
+  const std::size_t n = static_cast<std::size_t>(v.num_quads);
+  std::vector<ExactQuad> ex;
+  ex.reserve(n);
+  bc.quads.resize(n);
+  using core::Branch;
+  for (std::size_t x = 0; x < n; ++x) {
+    ex.push_back(exact_quad(v.quads[x].data(), v.ray));
+    const ExactQuad& e = ex.back();
+    const core::QuadTrace& t = tr.quads[x];
+    const QuadBounds& qb = b.quads[x];
+    auto& f = bc.quads[x];
+    f[0] = check_dy(t.A, qb.A, e.A);
+    f[1] = check_dy(t.B, qb.B, e.B);
+    f[2] = check_dy(t.C, qb.C, e.C);
+    if (t.branch != Branch::kAZero) f[3] = check_dy(t.disc, qb.disc, e.D);
+    const bool roots = t.branch == Branch::kBehind || t.branch == Branch::kNearRoot || t.branch == Branch::kFarRoot;
+    if (roots && sign(e.A) != 0 && sign(e.D) >= 0) {
+      static const Dy one = dy_from_int(1), zero{};
+      f[4] = check_surd(t.ds, qb.ds, Surd{zero, one, one, &e.D});
+      f[5] = check_surd(t.t0, qb.t0, kernel_root(e, true));
+      f[6] = check_surd(t.t1, qb.t1, kernel_root(e, false));
+    }
+  }
+  // The hit: the same index and the same root as (a).
+  if (tr.index < 0) return bc;
+  Options opt;
+  opt.profile = prof;
+  const HitCheck h = check_hit(v, tr, prof, b, reference(v, Which::kExactKernel, opt));
+  bc.same_hit = h.same_hit;
+  bc.t = h.t;
+  bc.point = h.point;
+  bc.normal = h.normal;
   return bc;
 }
 

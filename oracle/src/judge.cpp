@@ -176,6 +176,87 @@ std::string fmt(const char* f, auto... args) {
   return buf;
 }
 
+// error / bound: 0 when the error is 0 or the bound infinite, +inf when the
+// bound is 0 and the error is not; NaN when the field is not defined.
+double ratio_of(const FieldCheck& f) {
+  if (!f.defined) return std::numeric_limits<double>::quiet_NaN();
+  if (f.observed == 0) return 0.0;
+  if (f.bound == std::numeric_limits<double>::infinity()) return 0.0;
+  if (f.bound == 0) return std::numeric_limits<double>::infinity();
+  return f.observed / f.bound;
+}
+
+// Whether the bound flagged the decision that the judge found flipped.
+bool flip_flagged(const Judgement& j, const VectorBounds& b) {
+  const auto q = j.flip_quad;
+  auto quad_flag = [&](bool QuadBounds::*m) {
+    return q >= 0 && static_cast<std::size_t>(q) < b.quads.size() && b.quads[static_cast<std::size_t>(q)].*m;
+  };
+  switch (j.rounding) {
+    case Class::kFlipAZero: return quad_flag(&QuadBounds::at_risk_a_zero);
+    case Class::kFlipDiscSign: return quad_flag(&QuadBounds::at_risk_disc_sign);
+    case Class::kFlipEpsT1: return quad_flag(&QuadBounds::at_risk_t1_eps);
+    case Class::kFlipEpsT0: return quad_flag(&QuadBounds::at_risk_t0_eps);
+    case Class::kFlipNearest: return b.at_risk_nearest || b.at_risk_cap;
+    case Class::kFlipCap: return b.at_risk_cap;
+    default: return true;
+  }
+}
+
+// The bound beside the measured error (Judgement::bound_*).
+void attach_bound(Judgement& j, const vectors::Vector& v, const core::Trace& tr, const Options& opt,
+                  bool oracle_backend) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  j.ratio_t = j.worst_ratio = nan;
+  j.ratio_point = j.ratio_normal = {nan, nan, nan};
+  if (j.domain != Domain::kOk) {
+    j.bound_reason = "outside the kernel's domain";
+    return;
+  }
+  if (oracle_backend) {
+    j.bound_reason = "oracle backend: its words are reference (a), not the core model's";
+    return;
+  }
+  if (!j.backend_matches_model) {
+    j.bound_reason = "backend_mismatch: the result's words are not the core model's under profile " +
+                     core::profile_name(opt.profile) + ", so the model's bound says nothing about them";
+    return;
+  }
+  j.bounds = bound(v, tr, opt.profile);
+  if (!j.bounds.defined) {
+    j.bound_reason = "no bound (the trace's status is not ok)";
+    return;
+  }
+  j.bound_applies = true;
+  if (tr.index >= 0) j.hit_errors = check_hit(v, tr, opt.profile, j.bounds, j.exact_kernel);
+  std::string why;
+  if (j.hit_errors.same_hit) {
+    const HitCheck& h = j.hit_errors;
+    j.ratio_t = ratio_of(h.t);
+    for (std::size_t k = 0; k < 3; ++k) j.ratio_point[k] = ratio_of(h.point[k]), j.ratio_normal[k] = ratio_of(h.normal[k]);
+    double w = 0;
+    auto take = [&](double r, const FieldCheck& f, const char* name) {
+      if (r == r) w = std::fmax(w, r);
+      if ((f.defined && !f.within) || r > 1)
+        why += fmt("%s%s: error %.17g > bound %.17g", why.empty() ? "" : "; ", name, f.observed, f.bound);
+    };
+    take(j.ratio_t, h.t, "t");
+    static const char* kP[3] = {"point[0]", "point[1]", "point[2]"};
+    static const char* kN[3] = {"normal[0]", "normal[1]", "normal[2]"};
+    for (std::size_t k = 0; k < 3; ++k) take(j.ratio_point[k], h.point[k], kP[k]);
+    for (std::size_t k = 0; k < 3; ++k) take(j.ratio_normal[k], h.normal[k], kN[k]);
+    j.worst_ratio = w;
+  }
+  if (!flip_flagged(j, j.bounds)) {
+    why += fmt("%s%s at quadric %d not flagged at risk (%s)", why.empty() ? "" : "; ", class_name(j.rounding),
+               static_cast<int>(j.flip_quad), j.bounds.describe().c_str());
+  }
+  if (!why.empty()) {
+    j.bound_bug = true;
+    j.bound_bug_reason = "BOUND BUG: " + why;
+  }
+}
+
 }  // namespace
 
 Judgement judge(const vectors::Vector& v, const vectors::Result& res, const Options& opt) {
@@ -208,6 +289,7 @@ Judgement judge(const vectors::Vector& v, const vectors::Result& res, const Opti
     j.cls = j.rounding = j.geometry = domain_class(j.domain);
     j.explanation = fmt("outside the kernel's defined domain: %s (num_quads %d)", domain_name(j.domain),
                         static_cast<int>(v.num_quads));
+    attach_bound(j, v, tr, opt, oracle_backend);
     return j;
   }
   j.kernel_index = tr.index;
@@ -310,6 +392,7 @@ Judgement judge(const vectors::Vector& v, const vectors::Result& res, const Opti
     }
   }
   j.explanation = s;
+  attach_bound(j, v, tr, opt, oracle_backend);
   return j;
 }
 

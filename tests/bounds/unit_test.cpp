@@ -1,6 +1,6 @@
 // Hand-checkable cases for oracle::bound() (docs/error-analysis.md):
 //  * an exactly computed quadric: every bound is 0 and nothing is at risk;
-//  * a single rounding: the bound is exactly that operation's rounding error;
+//  * a single rounding: the bound is that operation's exact rounding error (times 1 + 2^-40);
 //  * the textbook root formula's cancellation: -B - sqrt(disc) for B < 0,
 //    C small; the small root's relative error grows like B^2/(4AC) (measured
 //    on a constructed family, slope fitted), the large root's does not;
@@ -78,7 +78,10 @@ TEST(BoundsUnit, OneRoundingIsBoundedByItsExactError) {
   const double exact = static_cast<double>(dx) * static_cast<double>(dx);
   const double err = std::fabs(static_cast<double>(dx * dx) - exact);
   ASSERT_GT(err, 0.0);
-  EXPECT_EQ(r.b.quads[0].A, err);
+  // The exact local error times the one safety factor (1 + 2^-40) of the
+  // round-to-nearest bound arithmetic (bounds.cpp, fix()).
+  EXPECT_GE(r.b.quads[0].A, err);
+  EXPECT_LE(r.b.quads[0].A, err * (1 + 0x1p-39));
   EXPECT_EQ(r.c.quads[0][0].observed, err);
   EXPECT_TRUE(r.c.quads[0][0].within);
   EXPECT_TRUE(r.c.all_within());

@@ -336,6 +336,81 @@ TEST(Judge, HandMadeVectorsGetTheirClasses) {
   EXPECT_EQ(dir.list(), (std::vector<std::string>{"j.jsonl", "j.summary.json", "r.jsonl", "v.jsonl"}));
 }
 
+// The bound beside the error on the hand-made vectors (derived by hand, see
+// hand_vectors()):
+//  sphere-k1  t = 2, point (-1, 0, 0): every operation up to the point is
+//             exact, so error 0 and bound 0 for t and the point, ratio 0; the
+//             words agree with (a) but the normal's exact value is not a float
+//             (error > 0, within its bound).
+//  disc-flip  flip_disc_sign at quadric 0: at_risk names disc_sign at 0; the
+//             kernel hits where (a) misses: no error beside the bound.
+//  count-neg  outside the domain: "bound": null with a reason.
+//  a backend_mismatch result (sphere-k1 with t = 3): "bound": null, reason.
+TEST(Judge, BoundBesideErrorOnHandMadeVectors) {
+  TempDir dir;
+  const std::string v = dir.file("v.jsonl"), r = dir.file("r.jsonl"), j = dir.file("j.jsonl");
+  write_file(v, hand_vectors());
+  ASSERT_EQ(run_qc(dir, "eval -i '" + v + "' -o '" + r + "'").status, 0);
+  const Proc p = run_qc(dir, "judge --in '" + v + "' --results '" + r + "' --out '" + j + "'");
+  ASSERT_EQ(p.status, 0) << p.err;
+  std::map<std::string, json> by_id;
+  for (const auto& x : judgements(j)) by_id[x["id"]] = x;
+  {
+    const json& x = by_id["sphere-k1"];
+    ASSERT_TRUE(x["bound"].is_object()) << x.dump();
+    EXPECT_EQ(x["bound"]["t"].get<double>(), 0.0);
+    EXPECT_EQ(x["error"]["t"].get<double>(), 0.0);
+    EXPECT_EQ(x["error_to_bound"]["t"].get<double>(), 0.0);
+    for (std::size_t c = 0; c < 3; ++c) {
+      EXPECT_EQ(x["bound"]["point"][c].get<double>(), 0.0);
+      EXPECT_EQ(x["error"]["point"][c].get<double>(), 0.0);
+      EXPECT_EQ(x["error_to_bound"]["point"][c].get<double>(), 0.0);
+    }
+    // Normal (-y, 0, 0): y = the Newton step at y0 = estimate(1); its exact
+    // value is not a float, the kernel word is (a)'s (k = 1 agrees).
+    EXPECT_GT(x["error"]["normal"][0].get<double>(), 0.0);
+    EXPECT_LE(x["error"]["normal"][0].get<double>(), x["bound"]["normal"][0].get<double>());
+    EXPECT_EQ(x["error"]["normal"][1].get<double>(), 0.0);
+    EXPECT_LE(x["error_to_bound"]["normal"][0].get<double>(), 1.0);
+    EXPECT_TRUE(x["at_risk"].empty()) << x.dump();
+    EXPECT_TRUE(x["bound_bug"].is_null());
+  }
+  {
+    const json& x = by_id["disc-flip"];
+    EXPECT_EQ(x["class"], "flip_disc_sign");
+    bool named = false;
+    for (const json& a : x["at_risk"]) named |= a["decision"] == "disc_sign" && a["quad"] == 0;
+    EXPECT_TRUE(named) << x.dump();
+    EXPECT_TRUE(x["error"].is_null()) << x.dump();
+    EXPECT_TRUE(x["bound"]["t"].is_number()) << x.dump();  // the kernel's hit has its bound
+    EXPECT_TRUE(x["bound_bug"].is_null());
+  }
+  {
+    const json& x = by_id["count-neg"];
+    EXPECT_TRUE(x["bound"].is_null());
+    EXPECT_FALSE(x["bound_reason"].get<std::string>().empty());
+  }
+  const json s = json::parse(read_file(dir.file("j.summary.json")));
+  EXPECT_EQ(s["bound_bugs"], 0);
+  for (const auto& c : s["classes"]) {
+    if (c["class"] == "flip_disc_sign") {
+      EXPECT_EQ(c["at_risk"], 1);
+    }
+  }
+
+  // A result whose words are not the core model's: no bound.
+  const std::string v1 = dir.file("v1.jsonl"), r1 = dir.file("r1.jsonl"), j1 = dir.file("j1.jsonl");
+  write_file(v1, sphere_line("sphere-k1", 1, "[-3,0,0,1,0,0]"));
+  write_file(r1, result_line("sphere-k1", "0x40400000"));
+  ASSERT_EQ(run_qc(dir, "judge -i '" + v1 + "' -r '" + r1 + "' -o '" + j1 + "'").status, 0);
+  const auto jm = judgements(j1);
+  ASSERT_EQ(jm.size(), 1u);
+  EXPECT_EQ(jm[0]["class"], "backend_mismatch");
+  EXPECT_TRUE(jm[0]["bound"].is_null());
+  EXPECT_NE(jm[0]["bound_reason"].get<std::string>().find("backend_mismatch"), std::string::npos) << jm[0].dump();
+  EXPECT_TRUE(jm[0]["error"].is_null());
+}
+
 TEST(Judge, DefaultSetEndToEndNothingUnexplained) {
   TempDir dir;
   const std::string v = dir.file("v.jsonl"), r = dir.file("r.jsonl");
@@ -388,6 +463,80 @@ TEST(Judge, DefaultSetEndToEndNothingUnexplained) {
   EXPECT_GT(in_domain, 2000u);
   const json s = json::parse(read_file(dir.file("j1.summary.json")));
   EXPECT_EQ(s["unexplained"], 0);
+
+  // The rigorous bound beside the error (issue 4 section 3): every ratio <= 1,
+  // consistent with its error and bound; every flip flagged at risk; the
+  // summary's per-class worst ratio and at-risk count are those of the lines.
+  EXPECT_EQ(s["bound_bugs"], 0);
+  EXPECT_NE(p1.out.find("bound bugs: 0"), std::string::npos) << p1.out;
+  std::map<std::string, double> worst;
+  std::map<std::string, std::uint64_t> risky, bounded;
+  std::size_t with_ratio = 0;
+  for (const json& x : js) {
+    const std::string cls = x["class"];
+    ASSERT_TRUE(x.contains("bound") && x.contains("error") && x.contains("error_to_bound") && x.contains("at_risk"))
+        << x.dump();
+    EXPECT_TRUE(x["bound_bug"].is_null()) << x.dump();
+    if (x["bound"].is_null()) {
+      EXPECT_FALSE(x["bound_reason"].get<std::string>().empty()) << x.dump();
+      EXPECT_TRUE(kDomainClasses.count(cls)) << x.dump();  // the core's own results: only the domain
+      continue;
+    }
+    ++bounded[cls];
+    if (!x["at_risk"].empty()) ++risky[cls];
+    if (cls.rfind("flip_", 0) == 0) {
+      std::set<std::string> want;
+      if (cls == "flip_a_zero") want = {"a_zero"};
+      if (cls == "flip_disc_sign") want = {"disc_sign"};
+      if (cls == "flip_eps_t1") want = {"t1_eps"};
+      if (cls == "flip_eps_t0") want = {"t0_eps"};
+      if (cls == "flip_nearest") want = {"nearest", "cap"};
+      if (cls == "flip_cap") want = {"cap"};
+      bool named = false;
+      for (const json& a : x["at_risk"]) named |= want.count(a["decision"].get<std::string>()) > 0;
+      EXPECT_TRUE(named) << x.dump();
+    }
+    if (x["error"].is_null()) {
+      EXPECT_TRUE(x["error_to_bound"].is_null());
+      continue;
+    }
+    ++with_ratio;
+    auto check = [&](const json& e, const json& b, const json& rj) {
+      ASSERT_TRUE(rj.is_number()) << x.dump();
+      const double ratio = rj.get<double>();
+      EXPECT_GE(ratio, 0.0);
+      EXPECT_LE(ratio, 1.0) << x.dump();
+      worst[cls] = std::max(worst[cls], ratio);
+      if (b.is_string()) {  // "inf": no finite bound
+        EXPECT_EQ(b, "inf");
+        EXPECT_EQ(ratio, 0.0);
+        return;
+      }
+      const double ev = e.get<double>(), bv = b.get<double>();
+      EXPECT_LE(ev, bv) << x.dump();
+      if (ev == 0) {
+        EXPECT_EQ(ratio, 0.0);
+      } else {
+        EXPECT_NEAR(ratio, ev / bv, 1e-12 * (ev / bv)) << x.dump();
+      }
+    };
+    check(x["error"]["t"], x["bound"]["t"], x["error_to_bound"]["t"]);
+    for (std::size_t c = 0; c < 3; ++c) {
+      check(x["error"]["point"][c], x["bound"]["point"][c], x["error_to_bound"]["point"][c]);
+      check(x["error"]["normal"][c], x["bound"]["normal"][c], x["error_to_bound"]["normal"][c]);
+    }
+  }
+  EXPECT_GT(with_ratio, 1000u);
+  for (const auto& c : s["classes"]) {
+    const std::string cls = c["class"];
+    EXPECT_EQ(c["at_risk"], risky[cls]) << cls;
+    EXPECT_EQ(c["bounded"], bounded[cls]) << cls;
+    EXPECT_EQ(c["bound_bugs"], 0) << cls;
+    if (c["with_error_to_bound"].get<std::uint64_t>() > 0) {
+      EXPECT_EQ(c["worst_error_to_bound"].get<double>(), worst[cls]) << cls;
+      EXPECT_LE(c["worst_error_to_bound"].get<double>(), 1.0) << cls;
+    }
+  }
   EXPECT_EQ(s["vectors"], js.size());
   std::uint64_t total = 0;
   for (const auto& c : s["classes"]) total += c["count"].get<std::uint64_t>();

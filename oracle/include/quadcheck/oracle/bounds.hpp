@@ -8,8 +8,10 @@
 // the exact value of reference (a), the exact-arithmetic kernel
 // (docs/oracle.md): |kernel - exact| <= bound. Method: running error analysis
 // (Higham), one step per float operation of the listing, with the exact local
-// rounding error of each operation and every double operation of the bound
-// rounded upward, so the bound is never too small. The fast inverse square
+// rounding error of each operation; the bound's own double arithmetic is
+// rounded to nearest and made safe by one factor (1 + 2^-40) and an
+// underflow floor where a bound is stored or used, so the bound is never too
+// small (docs/error-analysis.md). The fast inverse square
 // root enters through its Newton step's running error plus a Lipschitz bound
 // on how far the estimate (a bit trick on the float |n|^2) can move between
 // the kernel's |n|^2 and the float nearest the exact one.
@@ -36,6 +38,8 @@
 #include "quadcheck/vectors/vector.hpp"
 
 namespace quadcheck::oracle {
+
+struct Reference;  // oracle.hpp
 
 // The kernel's decisions that rounding can flip (the kFlip* classes).
 enum class Decision : std::uint8_t {
@@ -139,5 +143,18 @@ struct BoundsCheck {
 // values. Slow (microseconds per quadric): for tests and reports.
 BoundsCheck check(const vectors::Vector& v, const core::Trace& trace, const core::Profile& profile,
                   const VectorBounds& b);
+
+// The hit's fields alone (t, point, normal), exactly as check() does them:
+// one exact quadric (the winner), so cheap enough for every judged vector
+// (judge() uses it). `ref_a` is reference (a) of v under the profile.
+// same_hit false (the kernel misses, or its hit is not (a)'s: other index or
+// other root) leaves the fields undefined.
+struct HitCheck {
+  bool same_hit = false;
+  FieldCheck t;
+  std::array<FieldCheck, 3> point{}, normal{};
+};
+HitCheck check_hit(const vectors::Vector& v, const core::Trace& trace, const core::Profile& profile,
+                   const VectorBounds& b, const Reference& ref_a);
 
 }  // namespace quadcheck::oracle

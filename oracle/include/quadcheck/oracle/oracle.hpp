@@ -26,6 +26,7 @@
 
 #include "quadcheck/core/kernel.hpp"
 #include "quadcheck/core/profile.hpp"
+#include "quadcheck/oracle/bounds.hpp"
 #include "quadcheck/vectors/vector.hpp"
 
 namespace quadcheck::oracle {
@@ -188,6 +189,30 @@ struct Judgement {
   Metrics vs_exact, vs_geometric;
   std::vector<QuadInfo> quads;
   std::string explanation;
+
+  // The rigorous error bound (bounds.hpp) beside the measured error
+  // (docs/oracle.md, "quadcheck judge"). It is the bound of the core model's
+  // run under the profile, so it applies only when the result's words are
+  // that model's: in the domain, backend_matches_model, and not the oracle
+  // backend (whose words are (a) itself).
+  bool bound_applies = false;
+  std::string bound_reason;   // why not, when !bound_applies
+  VectorBounds bounds;        // when bound_applies: bounds.at_risk = the decisions at risk
+  // |kernel - exact (a)| for t, the point and the normal, decided exactly;
+  // hit_errors.same_hit is false on a miss or when the kernel's hit is not
+  // (a)'s (then there is no error to put beside the bound).
+  HitCheck hit_errors;
+  // error / bound per field (0 when the error is 0 or the bound infinite;
+  // +inf when the bound is 0 and the error is not), and their maximum.
+  // NaN when there is no error (see hit_errors).
+  double ratio_t = 0;
+  std::array<double, 3> ratio_point{}, ratio_normal{};
+  double worst_ratio = 0;
+  // A bound bug: some error exceeds its bound (a ratio > 1), or the vector's
+  // kFlip* decision (`rounding`) was not flagged at risk. Never produced by a
+  // correct bound: counted like UNEXPLAINED.
+  bool bound_bug = false;
+  std::string bound_bug_reason;
 };
 
 // The backend is checked against its model: core::evaluate under
