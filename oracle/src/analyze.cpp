@@ -187,9 +187,6 @@ int scan(std::vector<QuadState>& qs, bool kernel, const core::Ray& ray, bool for
 }
 
 // The matrix rows the kernel's normal uses: n = rows * (p, 1).
-constexpr std::size_t kRow[3][4] = {{core::layout::kA, core::layout::kB, core::layout::kC, core::layout::kD},
-                                    {core::layout::kB, core::layout::kE, core::layout::kF, core::layout::kG},
-                                    {core::layout::kC, core::layout::kF, core::layout::kH, core::layout::kI}};
 
 bool word_of(const Iv& v, float* out) {
   if (!iv_finite(v)) return false;
@@ -209,8 +206,8 @@ bool fast_outputs(Which which, const QuadState& s, Candidate c, const core::Ray&
   for (std::size_t k = 0; k < 3; ++k)
     p[k] = iv_add(iv_point(ray.origin[k]), iv_scale(t, ray.direction[k]));
   for (std::size_t r = 0; r < 3; ++r) {
-    Iv acc = iv_point(s.q[kRow[r][3]]);
-    for (std::size_t k = 0; k < 3; ++k) acc = iv_add(acc, iv_scale(p[k], s.q[kRow[r][k]]));
+    Iv acc = iv_point(s.q[core::layout::kGradientRows[r][3]]);
+    for (std::size_t k = 0; k < 3; ++k) acc = iv_add(acc, iv_scale(p[k], s.q[core::layout::kGradientRows[r][k]]));
     n[r] = acc;
   }
   const Iv norm2 = iv_add(iv_add(iv_sqr(n[0]), iv_sqr(n[1])), iv_sqr(n[2]));
@@ -251,29 +248,15 @@ void exact_outputs(Which which, QuadState& s, Candidate c, const core::Ray& ray,
   bool mid = false;
   core::Words8 w = out.words;
   w[core::layout::kOutT] = round_surd(t, &out.t, &mid);
-  Surd p[3];
-  for (std::size_t k = 0; k < 3; ++k) {
-    const Dy o = dy_from_float(ray.origin[k]), d = dy_from_float(ray.direction[k]);
-    p[k] = Surd{o * t.r + d * t.p, d * t.q, t.r, &D};
+  const ExactHit hit = exact_hit(s.q, ray, t);
+  const Surd* p = hit.point;
+  for (std::size_t k = 0; k < 3; ++k)
     w[core::layout::kOutPoint + k] = round_surd(p[k], &out.point[k], &mid);
-  }
-  // Gradient rows over the common denominator t.r: n_r = (np_r + nq_r sqrt D) / t.r.
-  Dy np[3], nq[3];
-  for (std::size_t r = 0; r < 3; ++r) {
-    np[r] = dy_from_float(s.q[kRow[r][3]]) * t.r;
-    for (std::size_t k = 0; k < 3; ++k) {
-      const Dy m = dy_from_float(s.q[kRow[r][k]]);
-      np[r] = np[r] + m * p[k].p;
-      nq[r] = nq[r] + m * p[k].q;
-    }
-  }
-  // |n|^2 t.r^2 = N0 + N1 sqrt D.
-  Dy N0, N1;
-  for (std::size_t r = 0; r < 3; ++r) {
-    N0 = N0 + np[r] * np[r] + nq[r] * nq[r] * D;
-    N1 = N1 + scaled(np[r] * nq[r], 1);
-  }
-  const Surd n2{N0, N1, t.r * t.r, &D};
+  const Dy* np = hit.np;
+  const Dy* nq = hit.nq;
+  const Surd& n2 = hit.n2;
+  const Dy& N0 = n2.p;  // |n|^2 t.r^2 = N0 + N1 sqrt D
+  const Dy& N1 = n2.q;
   const bool singular = sign(n2) == 0;
   out.normal_defined = !singular;
   if (which == Which::kGeometric) {

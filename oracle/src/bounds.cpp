@@ -151,11 +151,11 @@ struct Ops {
 
   // A buffer word as the operator cores see it (FTZ: subnormals flushed; the
   // exact value is the unflushed word).
-  static Fv ld(float x) {
+  static Fv load(float x) {
     const float l = A::load(x);
     return {l, core::bits(l) == core::bits(x) ? 0.0 : std::fabs(static_cast<double>(x))};
   }
-  static Fv k(float c) { return {c, 0.0}; }
+  static Fv constant(float c) { return {c, 0.0}; }
 
   [[gnu::always_inline]] static Fv mul(Fv x, Fv y) {
     const float z = A::mul(x.v, y.v);
@@ -239,7 +239,7 @@ struct AOps {
   using O = Ops<A>;
   double E;  // the bound on |eps|
   Av ld(float x) const {
-    const Fv f = O::ld(x);
+    const Fv f = O::load(x);
     return {f.v, 0.0, f.e};
   }
   static Av k(float c) { return {c, 0.0, 0.0}; }
@@ -296,45 +296,13 @@ QuadOut quad(const float* q, const core::Ray& ray, double eps, core::EpsCompare 
              const core::QuadTrace& tr) {
   using namespace core::layout;
   using O = Ops<A>;
-  const Fv px = O::ld(ray.origin[0]), py = O::ld(ray.origin[1]), pz = O::ld(ray.origin[2]);
-  const Fv dx = O::ld(ray.direction[0]), dy = O::ld(ray.direction[1]), dz = O::ld(ray.direction[2]);
-  const Fv a = O::ld(q[kA]), b = O::ld(q[kB]), c = O::ld(q[kC]), d = O::ld(q[kD]), e = O::ld(q[kE]);
-  const Fv f = O::ld(q[kF]), g = O::ld(q[kG]), h = O::ld(q[kH]), i = O::ld(q[kI]), j = O::ld(q[kJ]);
-  const Fv two = O::k(2.0F), four = O::k(4.0F);
+  // The listing's order, operation for operation: the model's own code
+  // (core::quadratic) run on values that carry their error bound.
+  auto [Aq, Bq, Cq] = core::quadratic<O>(q, ray);
+  const Fv two = O::constant(2.0F), four = O::constant(4.0F);
   auto mul3 = [](Fv x, Fv y, Fv z) __attribute__((always_inline)) { return O::mul(O::mul(x, y), z); };
-
-  // The listing's order, operation for operation (core/kernel.hpp, quad_candidate).
-  Fv Aq = mul3(a, dx, dx);
-  Aq = O::add(Aq, mul3(O::mul(two, b), dx, dy));
-  Aq = O::add(Aq, mul3(O::mul(two, c), dx, dz));
-  Aq = O::add(Aq, mul3(e, dy, dy));
-  Aq = O::add(Aq, mul3(O::mul(two, f), dy, dz));
-  Aq = O::add(Aq, mul3(h, dz, dz));
-
-  Fv s = mul3(a, px, dx);
-  s = O::add(s, O::mul(b, O::add(O::mul(px, dy), O::mul(dx, py))));
-  s = O::add(s, O::mul(c, O::add(O::mul(px, dz), O::mul(dx, pz))));
-  s = O::add(s, O::mul(d, dx));
-  s = O::add(s, mul3(e, py, dy));
-  s = O::add(s, O::mul(f, O::add(O::mul(py, dz), O::mul(dy, pz))));
-  s = O::add(s, O::mul(g, dy));
-  s = O::add(s, mul3(h, pz, dz));
-  s = O::add(s, O::mul(i, dz));
-  Fv Bq = O::mul(two, s);
-  Bq.e = O::fixv(Bq);
-
-  Fv Cq = mul3(a, px, px);
-  Cq = O::add(Cq, mul3(O::mul(two, b), px, py));
-  Cq = O::add(Cq, mul3(O::mul(two, c), px, pz));
-  Cq = O::add(Cq, O::mul(O::mul(two, d), px));
-  Cq = O::add(Cq, mul3(e, py, py));
-  Cq = O::add(Cq, mul3(O::mul(two, f), py, pz));
-  Cq = O::add(Cq, O::mul(O::mul(two, g), py));
-  Cq = O::add(Cq, mul3(h, pz, pz));
-  Cq = O::add(Cq, O::mul(O::mul(two, i), pz));
-  Cq = O::add(Cq, j);
   // Stored, tested and used from here on: the safe (fixed) bounds.
-  Aq.e = O::fixv(Aq), Cq.e = O::fixv(Cq);
+  Aq.e = O::fixv(Aq), Bq.e = O::fixv(Bq), Cq.e = O::fixv(Cq);
 
   if (!same_float(Aq.v, tr.A) || !same_float(Bq.v, tr.B) || !same_float(Cq.v, tr.C)) mismatch("A, B, C");
 
@@ -388,9 +356,6 @@ QuadOut quad(const float* q, const core::Ray& ray, double eps, core::EpsCompare 
   return out;
 }
 
-constexpr std::size_t kRow[3][4] = {{core::layout::kA, core::layout::kB, core::layout::kC, core::layout::kD},
-                                    {core::layout::kB, core::layout::kE, core::layout::kF, core::layout::kG},
-                                    {core::layout::kC, core::layout::kF, core::layout::kH, core::layout::kI}};
 
 // |estimate| for a nonnegative float input: the bit trick with the sign bit cleared.
 float estimate_magnitude(float n, const core::Profile& p) {
@@ -460,9 +425,9 @@ VectorBounds run(const vectors::Vector& v, const core::Trace& tr, const core::Pr
     vb.point[k] = av_bound(p[k], X.E);
   }
   for (std::size_t r = 0; r < 3; ++r) {
-    nv[r] = X.add(X.add(X.add(X.mul(X.ld(q[kRow[r][0]]), p[0]), X.mul(X.ld(q[kRow[r][1]]), p[1])),
-                        X.mul(X.ld(q[kRow[r][2]]), p[2])),
-                  X.ld(q[kRow[r][3]]));
+    nv[r] = X.add(X.add(X.add(X.mul(X.ld(q[core::layout::kGradientRows[r][0]]), p[0]), X.mul(X.ld(q[core::layout::kGradientRows[r][1]]), p[1])),
+                        X.mul(X.ld(q[core::layout::kGradientRows[r][2]]), p[2])),
+                  X.ld(q[core::layout::kGradientRows[r][3]]));
     vb.gradient[r] = av_bound(nv[r], X.E);
   }
   const Av N = X.add(X.add(X.mul(nv[0], nv[0]), X.mul(nv[1], nv[1])), X.mul(nv[2], nv[2]));

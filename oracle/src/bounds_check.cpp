@@ -83,9 +83,6 @@ Surd kernel_root(const ExactQuad& e, bool minus) {
   return s;
 }
 
-constexpr std::size_t kRow[3][4] = {{core::layout::kA, core::layout::kB, core::layout::kC, core::layout::kD},
-                                    {core::layout::kB, core::layout::kE, core::layout::kF, core::layout::kG},
-                                    {core::layout::kC, core::layout::kF, core::layout::kH, core::layout::kI}};
 
 }  // namespace
 
@@ -106,28 +103,15 @@ HitCheck check_hit(const vectors::Vector& v, const core::Trace& tr, const core::
   const Dy& D = e.D;
   const Surd t = kernel_root(e, kernel_t0);
   bc.t = check_surd(tr.t_final, b.t, t);
-  Surd p[3];
-  for (std::size_t k = 0; k < 3; ++k) {
-    const Dy o = dy_from_float(v.ray.origin[k]), d = dy_from_float(v.ray.direction[k]);
-    p[k] = Surd{o * t.r + d * t.p, d * t.q, t.r, &D};
-    bc.point[k] = check_surd(tr.point[k], b.point[k], p[k]);
-  }
   const float* q = v.quads[static_cast<std::size_t>(w)].data();
-  Dy np[3], nq[3];
-  for (std::size_t r = 0; r < 3; ++r) {
-    np[r] = dy_from_float(q[kRow[r][3]]) * t.r;
-    for (std::size_t k = 0; k < 3; ++k) {
-      const Dy m = dy_from_float(q[kRow[r][k]]);
-      np[r] = np[r] + m * p[k].p;
-      nq[r] = nq[r] + m * p[k].q;
-    }
-  }
-  Dy N0, N1;
-  for (std::size_t r = 0; r < 3; ++r) {
-    N0 = N0 + np[r] * np[r] + nq[r] * nq[r] * D;
-    N1 = N1 + scaled(np[r] * nq[r], 1);
-  }
-  const Surd n2{N0, N1, t.r * t.r, &D};
+  const ExactHit hit = exact_hit(q, v.ray, t);
+  const Surd* p = hit.point;
+  const Dy* np = hit.np;
+  const Dy* nq = hit.nq;
+  const Surd& n2 = hit.n2;
+  const Dy& N0 = n2.p;
+  const Dy& N1 = n2.q;
+  for (std::size_t k = 0; k < 3; ++k) bc.point[k] = check_surd(tr.point[k], b.point[k], p[k]);
   double unused = 0;
   const float nf = round_surd(n2, &unused, nullptr);
   const float y0f = core::from_bits(core::invsqrt_estimate_bits(core::bits(nf), prof.read, prof.beyond));

@@ -288,4 +288,28 @@ float round_surd(const Surd& s, double* approx_out, bool* midpoint_used) {
   return round_to_float(y.v, [&](const Dy& m) { return cmp(s, m); }, midpoint_used);
 }
 
+ExactHit exact_hit(const float* q, const core::Ray& ray, const Surd& t) {
+  ExactHit h;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const Dy o = dy_from_float(ray.origin[k]), d = dy_from_float(ray.direction[k]);
+    h.point[k] = Surd{o * t.r + d * t.p, d * t.q, t.r, t.d};
+  }
+  for (std::size_t r = 0; r < 3; ++r) {
+    const auto& m = core::layout::kGradientRows[r];
+    h.np[r] = dy_from_float(q[m[3]]) * t.r;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const Dy c = dy_from_float(q[m[k]]);
+      h.np[r] = h.np[r] + c * h.point[k].p;
+      h.nq[r] = h.nq[r] + c * h.point[k].q;
+    }
+  }
+  Dy N0, N1;
+  for (std::size_t r = 0; r < 3; ++r) {
+    N0 = N0 + h.np[r] * h.np[r] + h.nq[r] * h.nq[r] * *t.d;
+    N1 = N1 + scaled(h.np[r] * h.nq[r], 1);
+  }
+  h.n2 = Surd{N0, N1, t.r * t.r, t.d};
+  return h;
+}
+
 }  // namespace quadcheck::oracle::detail

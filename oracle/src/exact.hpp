@@ -78,6 +78,16 @@ struct ExactQuad {
 };
 ExactQuad exact_quad(const float* q, const core::Ray& ray);
 
+// The exact hit point o + t d of a root t = (t.p + t.q sqrt D) / t.r, and the
+// half gradient there over the same denominator: n_r = (np[r] + nq[r] sqrt D) / t.r,
+// and |n|^2 = n2 = (N0 + N1 sqrt D) / t.r^2.
+struct ExactHit {
+  Surd point[3];
+  Dy np[3], nq[3];
+  Surd n2;
+};
+ExactHit exact_hit(const float* q, const core::Ray& ray, const Surd& t);
+
 // ---- MPFR evaluation and correct rounding -------------------------------
 
 // Working precision of every approximation. The relative error of each

@@ -274,13 +274,14 @@ inline Output evaluate_with(const KernelInput& in, const Profile& prof, Trace* t
     const float pox = A::add(o(0), A::mul(t_final, dir(0)));
     const float poy = A::add(o(1), A::mul(t_final, dir(1)));
     const float poz = A::add(o(2), A::mul(t_final, dir(2)));
-    // n = (buff[k0]*pox + buff[k1]*poy + buff[k2]*poz + buff[k3]), left to right
-    auto row = [&](std::size_t k0, std::size_t k1, std::size_t k2, std::size_t k3) {
-      return A::add(A::add(A::add(A::mul(w(k0), pox), A::mul(w(k1), poy)), A::mul(w(k2), poz)), w(k3));
+    // n_r = (buff[m0]*pox + buff[m1]*poy + buff[m2]*poz + buff[m3]), left to right
+    auto row = [&](std::size_t r) {
+      const auto& m = kGradientRows[r];
+      return A::add(A::add(A::add(A::mul(w(m[0]), pox), A::mul(w(m[1]), poy)), A::mul(w(m[2]), poz)), w(m[3]));
     };
-    const float n_x = row(kA, kB, kC, kD);
-    const float n_y = row(kB, kE, kF, kG);
-    const float n_z = row(kC, kF, kH, kI);
+    const float n_x = row(0);
+    const float n_y = row(1);
+    const float n_z = row(2);
     const float norm2 = A::add(A::add(A::mul(n_x, n_x), A::mul(n_y, n_y)), A::mul(n_z, n_z));
     const InvSqrtTrace mod = inv_sqrt_traced<A>(norm2, prof.read, prof.beyond);
 

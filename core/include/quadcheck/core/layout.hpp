@@ -40,6 +40,11 @@ static_assert(kBufferWords == 514, "the m_axi depth in the listing");
 // i.e. the symmetric 4x4 matrix [[a b c d] [b e f g] [c f h i] [d g i j]].
 enum Coef : std::size_t { kA = 0, kB, kC, kD, kE, kF, kG, kH, kI, kJ };
 
+// The first three rows of that matrix: the kernel's (half) gradient at a
+// point p is n_r = m[r][0] p.x + m[r][1] p.y + m[r][2] p.z + m[r][3].
+inline constexpr std::size_t kGradientRows[3][4] = {
+    {kA, kB, kC, kD}, {kB, kE, kF, kG}, {kC, kF, kH, kI}};
+
 // Word offset of coefficient `k` of quadric `q` in the buffer.
 constexpr std::size_t quad_word(std::size_t q, std::size_t k) {
   return kQuadBase + q * kCoeffsPerQuad + k;
