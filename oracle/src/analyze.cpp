@@ -299,18 +299,10 @@ void exact_outputs(Which which, QuadState& s, Candidate c, const core::Ray& ray,
       }
     }
   } else {
-    double unused = 0;
-    const float nf = round_surd(n2, &unused, &mid);
-    const float y0f = core::from_bits(core::invsqrt_estimate_bits(core::bits(nf), prof.read, prof.beyond));
-    const Dy y0 = dy_from_float(y0f);
-    const Dy y03 = y0 * y0 * y0;
-    const Dy r2 = t.r * t.r;
-    // y = y0 (3/2 - (|n|^2 / 2) y0^2) = (3/2 y0 r2 - y0^3/2 N0 - y0^3/2 N1 sqrt D) / r2
-    const Surd y{scaled(dy_from_int(3) * y0 * r2, -1) - scaled(y03 * N0, -1), -scaled(y03 * N1, -1), r2, &D};
-    for (std::size_t r = 0; r < 3; ++r) {
-      const Surd nr = mul(Surd{np[r], nq[r], t.r, &D}, y);
-      w[core::layout::kOutNormal + r] = round_surd(nr, &out.normal[r], &mid);
-    }
+    Surd nr[3];
+    exact_kernel_normal(hit, t, prof, nr, &mid);
+    for (std::size_t r = 0; r < 3; ++r)
+      w[core::layout::kOutNormal + r] = round_surd(nr[r], &out.normal[r], &mid);
   }
   out.words = w;
   if (mid) bump(cells().midpoints_exact);

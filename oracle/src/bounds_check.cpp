@@ -100,30 +100,17 @@ HitCheck check_hit(const vectors::Vector& v, const core::Trace& tr, const core::
   const bool ref_t0 = (ra.candidate == Candidate::kSmaller) == a_pos;
   if (kernel_t0 != ref_t0 && sign(e.D) != 0) return bc;
   bc.same_hit = true;
-  const Dy& D = e.D;
   const Surd t = kernel_root(e, kernel_t0);
   bc.t = check_surd(tr.t_final, b.t, t);
   const float* q = v.quads[static_cast<std::size_t>(w)].data();
   const ExactHit hit = exact_hit(q, v.ray, t);
-  const Surd* p = hit.point;
-  const Dy* np = hit.np;
-  const Dy* nq = hit.nq;
-  const Surd& n2 = hit.n2;
-  const Dy& N0 = n2.p;
-  const Dy& N1 = n2.q;
-  for (std::size_t k = 0; k < 3; ++k) bc.point[k] = check_surd(tr.point[k], b.point[k], p[k]);
-  double unused = 0;
-  const float nf = round_surd(n2, &unused, nullptr);
-  const float y0f = core::from_bits(core::invsqrt_estimate_bits(core::bits(nf), prof.read, prof.beyond));
-  const Dy y0 = dy_from_float(y0f);
-  const Dy y03 = y0 * y0 * y0;
-  const Dy r2 = t.r * t.r;
-  const Surd y{scaled(dy_from_int(3) * y0 * r2, -1) - scaled(y03 * N0, -1), -scaled(y03 * N1, -1), r2, &D};
+  for (std::size_t k = 0; k < 3; ++k) bc.point[k] = check_surd(tr.point[k], b.point[k], hit.point[k]);
+  Surd nr[3];
+  exact_kernel_normal(hit, t, prof, nr, nullptr);
   for (std::size_t r = 0; r < 3; ++r) {
-    const Surd nr = mul(Surd{np[r], nq[r], t.r, &D}, y);
     // The kernel's normal word: n_r * y (float).
     const float kn = core::with_arith(prof, [&]<typename A>() { return A::mul(tr.gradient[r], tr.mod.result); });
-    bc.normal[r] = check_surd(kn, b.normal[r], nr);
+    bc.normal[r] = check_surd(kn, b.normal[r], nr[r]);
   }
   return bc;
 }

@@ -312,4 +312,17 @@ ExactHit exact_hit(const float* q, const core::Ray& ray, const Surd& t) {
   return h;
 }
 
+void exact_kernel_normal(const ExactHit& h, const Surd& t, const core::Profile& prof, Surd (&normal)[3],
+                         bool* mid) {
+  double unused = 0;
+  const float nf = round_surd(h.n2, &unused, mid);
+  const float y0f = core::from_bits(core::invsqrt_estimate_bits(core::bits(nf), prof.read, prof.beyond));
+  const Dy y0 = dy_from_float(y0f);
+  const Dy y03 = y0 * y0 * y0;
+  const Dy r2 = t.r * t.r;
+  // y = y0 (3/2 - (|n|^2 / 2) y0^2) = (3/2 y0 r2 - y0^3/2 N0 - y0^3/2 N1 sqrt D) / r2
+  const Surd y{scaled(dy_from_int(3) * y0 * r2, -1) - scaled(y03 * h.n2.p, -1), -scaled(y03 * h.n2.q, -1), r2, t.d};
+  for (std::size_t r = 0; r < 3; ++r) normal[r] = mul(Surd{h.np[r], h.nq[r], t.r, t.d}, y);
+}
+
 }  // namespace quadcheck::oracle::detail

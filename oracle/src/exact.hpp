@@ -88,6 +88,13 @@ struct ExactHit {
 };
 ExactHit exact_hit(const float* q, const core::Ray& ray, const Surd& t);
 
+// Reference (a)'s normal at that hit: the half gradient times the kernel's
+// inverse square root of the float nearest the exact |n|^2 (under the
+// profile's read), its Newton step y0 (3/2 - |n|^2/2 y0^2) done exactly.
+// `mid` (may be null) is set when rounding |n|^2 needed an exact midpoint test.
+void exact_kernel_normal(const ExactHit& h, const Surd& t, const core::Profile& prof, Surd (&normal)[3],
+                         bool* mid);
+
 // ---- MPFR evaluation and correct rounding -------------------------------
 
 // Working precision of every approximation. The relative error of each
