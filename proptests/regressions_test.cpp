@@ -156,8 +156,8 @@ TEST(Regressions, FilteredReferencePointDoubleUnderCancellation) {
   // p_x = o_x + t d_x = -2^-21 + 524286.4375... * 2^-40 cancels 19 bits. On
   // the filtered path Reference::point[0] is the midpoint of an interval that
   // rounds to one float (the word is right) but is -0x1.9p-40, 2^-37.5
-  // relative from the exact -0x1.8ffffffff7748p-40: oracle.hpp's "doubles
-  // within 2^-40 relative" does not hold there. The exact path's double is
+  // relative from the exact -0x1.8ffffffff7748p-40: within one float ulp,
+  // as oracle.hpp now states, and no closer. The exact path's double is
   // the nearest one. Asserted: the words of both paths are identical and
   // correct; the exact path's double is the nearest; the filtered double is
   // within one float ulp (all the filtered path guarantees).

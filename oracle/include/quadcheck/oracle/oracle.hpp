@@ -133,7 +133,11 @@ struct Reference {
   Candidate candidate = Candidate::kNone;
   bool normal_defined = true; // false when the gradient is exactly zero at the hit
                               // (then (b) writes NaN normal words, (a) the kernel's 0s)
-  // Doubles within 2^-40 relative of the exact values (NaN on a miss).
+  // Doubles near the exact values, for explanations (NaN on a miss): on the
+  // exact path the nearest double (within 2^-248 relative before rounding);
+  // on the fast path the midpoint of the certified interval that decided the
+  // word, so within one float ulp of the word (2^-23 relative for a normal
+  // word), no closer. The words are always correctly rounded.
   double t = 0;
   std::array<double, 3> point{};
   std::array<double, 3> normal{};
