@@ -60,38 +60,35 @@ void AtomicWriter::commit() {
   committed_ = true;
 }
 
-VectorWriter::VectorWriter(std::string path, const Provenance& prov) : out_(std::move(path)) {
+namespace {
+void append_line(std::string& out, const Vector& v) { append_vector_line(out, v); }
+void append_line(std::string& out, const Result& r) { append_result_line(out, r); }
+constexpr const char* noun(const Vector*) { return "vectors"; }
+constexpr const char* noun(const Result*) { return "results"; }
+}  // namespace
+
+template <typename Record>
+RecordWriter<Record>::RecordWriter(std::string path, const Provenance& prov) : out_(std::move(path)) {
   out_.write_line(format_provenance_line(prov));
 }
 
-void VectorWriter::write(const Vector& v) {
+template <typename Record>
+void RecordWriter<Record>::write(const Record& r) {
   line_.clear();
-  append_vector_line(line_, v);
+  append_line(line_, r);
   line_ += '\n';
   out_.write(line_);
   ++count_;
 }
 
-void VectorWriter::commit() {
-  if (count_ == 0) throw std::runtime_error(out_.path() + ": no vectors to write");
+template <typename Record>
+void RecordWriter<Record>::commit() {
+  if (count_ == 0)
+    throw std::runtime_error(out_.path() + ": no " + noun(static_cast<const Record*>(nullptr)) + " to write");
   out_.commit();
 }
 
-ResultWriter::ResultWriter(std::string path, const Provenance& prov) : out_(std::move(path)) {
-  out_.write_line(format_provenance_line(prov));
-}
-
-void ResultWriter::write(const Result& r) {
-  line_.clear();
-  append_result_line(line_, r);
-  line_ += '\n';
-  out_.write(line_);
-  ++count_;
-}
-
-void ResultWriter::commit() {
-  if (count_ == 0) throw std::runtime_error(out_.path() + ": no results to write");
-  out_.commit();
-}
+template class RecordWriter<Vector>;
+template class RecordWriter<Result>;
 
 }  // namespace quadcheck::vectors

@@ -245,11 +245,14 @@ class AtomicWriter {
   bool committed_ = false;
 };
 
-// Convenience for writers of vector files: header + one line per vector.
-class VectorWriter {
+// Writers of vector and result files: the header, then one line per record,
+// through an AtomicWriter. commit() refuses an empty set (readers reject a
+// file without records).
+template <typename Record>
+class RecordWriter {
  public:
-  VectorWriter(std::string path, const Provenance& prov);
-  void write(const Vector& v);
+  RecordWriter(std::string path, const Provenance& prov);
+  void write(const Record& r);
   void commit();
   std::size_t count() const { return count_; }
 
@@ -259,17 +262,7 @@ class VectorWriter {
   std::size_t count_ = 0;
 };
 
-class ResultWriter {
- public:
-  ResultWriter(std::string path, const Provenance& prov);
-  void write(const Result& r);
-  void commit();
-  std::size_t count() const { return count_; }
-
- private:
-  AtomicWriter out_;
-  std::string line_;
-  std::size_t count_ = 0;
-};
+using VectorWriter = RecordWriter<Vector>;
+using ResultWriter = RecordWriter<Result>;
 
 }  // namespace quadcheck::vectors
