@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdio>
@@ -148,6 +149,246 @@ TEST(BoundsUnit, SmallRootErrorGrowsLikeConditionNumber) {
   std::printf("slope of log2(median relative error of t0) vs k: observed %.3f, bound %.3f\n", s_obs, s_bnd);
   EXPECT_NEAR(s_obs, 1.0, 0.15);
   EXPECT_NEAR(s_bnd, 1.0, 0.15);
+}
+
+// ---- Conditioning claims of docs/error-analysis.md, measured ----------------
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+// Least-squares slope of y against x.
+double fit_slope(const std::vector<double>& x, const std::vector<double>& y) {
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) mx += x[i], my += y[i];
+  mx /= static_cast<double>(x.size()), my /= static_cast<double>(x.size());
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx);
+  return sxy / sxx;
+}
+constexpr double kU = 0x1p-24;  // unit roundoff of float
+
+// Near a double root. Unit sphere at the origin, ray along +x from
+// (ox, 1 - h, 0), ox in [-128, -64]: A = 1, B = 2 ox exact, C rounds; the
+// exact disc is 4(1 - y^2) ~ 8h, the kernel's has an absolute error ~ u B^2.
+// For 8h >> u B^2 the roots' relative error is ~ u|ox|/sqrt(8h) (slope -1/2
+// in h); at the exact tangent (y = 1, exact disc 0) both roots are off by
+// ~ sqrt(u)|t|, or the kernel's disc comes out negative (a miss).
+TEST(BoundsUnit, DoubleRootLosesHalfTheDigits) {
+  vectors::Rng rng(12);
+  std::vector<double> lh, lt;
+  std::printf("%5s %10s %12s %12s %12s %12s %12s %8s %8s\n", "k", "med h", "med rel t0", "med rel t1", "u L/sqrt8h",
+              "max rel t0", "med t0 d>0", "disc=0", "disc<0");
+  for (int k = 2; k <= 26; k += 2) {
+    const bool tangent = k == 26;  // the last row: y = 1 exactly
+    std::vector<double> hs, e0, e1, pr, epos;
+    int miss = 0, zero = 0, n = 0;
+    for (int s = 0; s < 200; ++s) {
+      // Centre: multiples of 1/4 in [-4, 4], so the coefficients (j = |c|^2 - 1
+      // included) are exact and the tangent ray y = cy + 1 has exact disc 0.
+      std::array<float, 3> c{};
+      for (auto& w : c) w = static_cast<float>(rng.below(33)) / 4 - 4;
+      const float j = c[0] * c[0] + c[1] * c[1] + c[2] * c[2] - 1;
+      const vectors::Coeffs q{1, 0, 0, -c[0], 1, 0, -c[1], 1, -c[2], j};
+      const float ox = static_cast<float>(c[0] - rng.uniform(64, 128));
+      const float y =
+          tangent ? c[1] + 1 : static_cast<float>(static_cast<double>(c[1]) + 1 - std::ldexp(rng.uniform(1, 2), -k));
+      const double h = 1 - (static_cast<double>(y) - static_cast<double>(c[1]));  // exact: floats
+      const Eval r = run_bound(make({q}, {{ox, y, c[2]}, {1, 0, 0}}));
+      ASSERT_TRUE(r.c.all_within());
+      ++n;
+      if (r.tr.quads[0].branch == core::Branch::kDiscNegative) {
+        ++miss;
+        continue;
+      }
+      const FieldCheck& t0 = r.c.quads[0][5];
+      const FieldCheck& t1 = r.c.quads[0][6];
+      ASSERT_TRUE(t0.defined && t1.defined);
+      hs.push_back(h);
+      if (r.tr.quads[0].disc == 0.0F) ++zero;
+      else epos.push_back(t0.observed / t0.exact);
+      e0.push_back(t0.observed / t0.exact);
+      e1.push_back(t1.observed / t1.exact);
+      pr.push_back(kU * (static_cast<double>(c[0]) - static_cast<double>(ox)) / std::sqrt(8 * h));
+    }
+    const double m0 = median(e0), m1 = median(e1), mh = median(hs);
+    const double mx = *std::max_element(e0.begin(), e0.end()), mp = median(epos);
+    if (tangent)
+      std::printf("%5s %10.3g %12.3g %12.3g %12s %12.3g %12.3g %4d/%d %4d/%d\n", "tang", 0.0, m0, m1, "-", mx, mp, zero,
+                  n, miss, n);
+    else
+      std::printf("%5d %10.3g %12.3g %12.3g %12.3g %12.3g %12.3g %4d/%d %4d/%d\n", k, mh, m0, m1, median(pr), mx, mp,
+                  zero, n, miss, n);
+    EXPECT_LT(mx, 2 * std::sqrt(kU));  // never worse than about half the digits
+    if (tangent) {
+      // The kernel's disc is a few ulps of B^2 (~u B^2) of either sign, or 0:
+      // when it is positive, both roots lose about half their digits.
+      EXPECT_GT(mp, std::sqrt(kU) / 8);
+      EXPECT_LT(mp, std::sqrt(kU) * 2);
+      EXPECT_GT(miss, 0);
+      EXPECT_GT(zero, 0);
+    } else if (k >= 4 && k <= 10) {  // 8h >> u B^2 ~ 2^-11
+      lh.push_back(std::log2(mh));
+      lt.push_back(std::log2(m0));
+    }
+  }
+  const double sl = fit_slope(lh, lt);
+  std::printf("slope of log2(median relative error of t0) vs log2(h), k = 4..10: %.3f\n", sl);
+  EXPECT_NEAR(sl, -0.5, 0.1);
+}
+
+// The angle between ray and surface. A ray meets the unit sphere at angle
+// theta to the tangent plane (random point and direction, origin L in [2, 4]
+// before the hit): disc = 4 A^2 sin^2(theta). The measured sin(theta) is
+// sqrt(exact disc / (4 A^2)) of the float inputs (rounding the ray moves it
+// for theta below ~ sqrt(uL)). Median relative errors of disc and t0 (the
+// entry point) against the median sin(theta) per nominal theta = 2^-j.
+TEST(BoundsUnit, GrazingAngleErrorGrowsLikeOneOverSinTheta) {
+  vectors::Rng rng(13);
+  std::vector<double> ls, ld, lt;
+  std::printf("%4s %12s %12s %12s %12s %12s %8s\n", "j", "med sin", "med rel disc", "med rel ds", "med rel t0",
+              "med rel t1", "skipped");
+  for (int j = 1; j <= 12; ++j) {
+    const double th = std::ldexp(1.0, -j);
+    std::vector<double> sn, ed, es, e0, e1;
+    int skipped = 0;
+    for (int s = 0; s < 200; ++s) {
+      // Random unit normal nv and unit tangent tv perpendicular to it.
+      std::array<double, 3> nv{}, tv{};
+      for (;;) {
+        double q = 0;
+        for (auto& w : nv) w = rng.uniform(-1, 1), q += w * w;
+        if (q < 1 && q > 0.01) {
+          for (auto& w : nv) w /= std::sqrt(q);
+          break;
+        }
+      }
+      for (;;) {
+        double q = 0, dot = 0;
+        for (auto& w : tv) w = rng.uniform(-1, 1);
+        for (std::size_t i = 0; i < 3; ++i) dot += tv[i] * nv[i];
+        for (std::size_t i = 0; i < 3; ++i) tv[i] -= dot * nv[i], q += tv[i] * tv[i];
+        if (q > 0.01) {
+          for (auto& w : tv) w /= std::sqrt(q);
+          break;
+        }
+      }
+      const double L = rng.uniform(2, 4);
+      core::Ray ray;
+      for (std::size_t i = 0; i < 3; ++i) {
+        const double di = std::cos(th) * tv[i] - std::sin(th) * nv[i];
+        ray.direction[i] = static_cast<float>(di);
+        ray.origin[i] = static_cast<float>(nv[i] - L * di);
+      }
+      const Eval r = run_bound(make({kSphere}, ray));
+      ASSERT_TRUE(r.c.all_within());
+      const FieldCheck& A = r.c.quads[0][0];
+      const FieldCheck& disc = r.c.quads[0][3];
+      const FieldCheck& ds = r.c.quads[0][4];
+      const FieldCheck& t0 = r.c.quads[0][5];
+      const FieldCheck& t1 = r.c.quads[0][6];
+      if (!(disc.exact > 0) || !t0.defined || !t1.defined) {  // an exact miss, or the kernel's disc < 0
+        ++skipped;
+        continue;
+      }
+      sn.push_back(std::sqrt(disc.exact / (4 * A.exact * A.exact)));
+      ed.push_back(disc.observed / disc.exact);
+      es.push_back(ds.observed / ds.exact);
+      e0.push_back(t0.observed / t0.exact);
+      e1.push_back(t1.observed / t1.exact);
+    }
+    const double ms = median(sn), md = median(ed), m0 = median(e0);
+    std::printf("%4d %12.3g %12.3g %12.3g %12.3g %12.3g %4d/200\n", j, ms, md, median(es), m0, median(e1), skipped);
+    if (j >= 2 && j <= 8) {  // below: the ray's rounding and the sqrt(u) regime of tangency
+      ls.push_back(std::log2(ms));
+      ld.push_back(std::log2(md));
+      lt.push_back(std::log2(m0));
+    }
+  }
+  const double sd = fit_slope(ls, ld), st = fit_slope(ls, lt);
+  std::printf("slopes vs log2(sin theta), theta = 2^-2..2^-8: disc %.3f, t0 %.3f\n", sd, st);
+  EXPECT_NEAR(sd, -2.0, 0.2);
+  EXPECT_NEAR(st, -1.0, 0.15);
+}
+
+// Gradient cancellation. Unit sphere centred at distance D from the
+// coordinate origin, ray origin 3 from the centre aimed within 0.7 of it.
+// Error of the kernel's normal against (a) (Euclidean norm of the component
+// errors), of its t, and of the gradient step alone: the direction of the
+// kernel's normal against that of M p + m computed in double from the
+// kernel's own point p (so the fast inverse square root's approximation,
+// common to both, and the point's error are left out).
+TEST(BoundsUnit, NormalErrorGrowsWithDistanceFromOrigin) {
+  vectors::Rng rng(14);
+  std::vector<double> lD, ln, lg, ltt;
+  std::printf("%6s %14s %14s %14s %14s\n", "D", "med |dn|", "med |dt|", "med given t", "ratio |dn| to D=1");
+  double n1 = 0;
+  for (double D = 1; D <= 1000; D *= 10) {
+    std::vector<double> en, et, eg;
+    for (int s = 0; s < 200; ++s) {
+      auto unit = [&] {
+        std::array<double, 3> w{};
+        for (;;) {
+          double q = 0;
+          for (auto& x : w) x = rng.uniform(-1, 1), q += x * x;
+          if (q < 1 && q > 0.01) {
+            for (auto& x : w) x /= std::sqrt(q);
+            return w;
+          }
+        }
+      };
+      const auto cu = unit(), wu = unit();
+      std::array<float, 3> c{};
+      for (std::size_t i = 0; i < 3; ++i) c[i] = static_cast<float>(D * cu[i]);
+      const double cc = static_cast<double>(c[0]) * c[0] + static_cast<double>(c[1]) * c[1] +
+                        static_cast<double>(c[2]) * c[2];
+      const vectors::Coeffs q{1, 0, 0, -c[0], 1, 0, -c[1], 1, -c[2], static_cast<float>(cc - 1)};
+      core::Ray ray;
+      for (std::size_t i = 0; i < 3; ++i) {
+        ray.origin[i] = static_cast<float>(c[i] + 3 * wu[i]);
+        ray.direction[i] = static_cast<float>(-3 * wu[i] + rng.uniform(-0.4, 0.4));
+      }
+      const Eval r = run_bound(make({q}, ray));
+      ASSERT_TRUE(r.c.all_within());
+      ASSERT_TRUE(r.c.same_hit);
+      double dn2 = 0;
+      for (const FieldCheck& fc : r.c.normal) dn2 += fc.observed * fc.observed;
+      en.push_back(std::sqrt(dn2));
+      et.push_back(r.c.t.observed);
+      // Gradient step alone.
+      std::array<double, 3> g{}, k{};
+      double gg = 0, kk = 0;
+      for (std::size_t i = 0; i < 3; ++i) {
+        g[i] = static_cast<double>(ray.origin[i]) +
+               static_cast<double>(r.tr.t_final) * static_cast<double>(ray.direction[i]) - static_cast<double>(c[i]);
+        k[i] = static_cast<double>(r.out.words[core::layout::kOutNormal + i]);
+        gg += g[i] * g[i], kk += k[i] * k[i];
+      }
+      double dg2 = 0;
+      for (std::size_t i = 0; i < 3; ++i) {
+        const double dd = k[i] / std::sqrt(kk) - g[i] / std::sqrt(gg);
+        dg2 += dd * dd;
+      }
+      eg.push_back(std::sqrt(dg2));
+    }
+    const double mn = median(en), mt = median(et), mg = median(eg);
+    if (D == 1) n1 = mn;
+    std::printf("%6.0f %14.3g %14.3g %14.3g %14.3g\n", D, mn, mt, mg, mn / n1);
+    if (D < 10) continue;  // fit D = 10..1000: the D = 1 sphere has no cancellation
+    lD.push_back(std::log10(D));
+    ln.push_back(std::log10(mn));
+    lg.push_back(std::log10(mg));
+    ltt.push_back(std::log10(mt));
+  }
+  const double sn = fit_slope(lD, ln), sg = fit_slope(lD, lg), st = fit_slope(lD, ltt);
+  std::printf("slopes vs log10(D), D = 10..1000: normal %.3f, t %.3f, given the kernel's t %.3f\n", sn, st, sg);
+  // Not ~D (the estimate of the gradient step alone) but ~D^2: t's error, from
+  // the cancellation in C and disc of a quadric far from the origin,
+  // dominates; given the kernel's t the rest (point, gradient) grows like D.
+  EXPECT_NEAR(sn, 2.0, 0.2);
+  EXPECT_NEAR(st, 2.0, 0.2);
+  EXPECT_NEAR(sg, 1.0, 0.2);
 }
 
 TEST(BoundsUnit, FlushedInputWordEntersTheBound) {
