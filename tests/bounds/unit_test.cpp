@@ -210,7 +210,8 @@ TEST(BoundsUnit, DoubleRootLosesHalfTheDigits) {
       else epos.push_back(t0.observed / t0.exact);
       e0.push_back(t0.observed / t0.exact);
       e1.push_back(t1.observed / t1.exact);
-      pr.push_back(kU * (static_cast<double>(c[0]) - static_cast<double>(ox)) / std::sqrt(8 * h));
+      // The prediction u L / sqrt(8h); none at the tangent itself (h = 0).
+      if (h > 0) pr.push_back(kU * (static_cast<double>(c[0]) - static_cast<double>(ox)) / std::sqrt(8 * h));
     }
     const double m0 = median(e0), m1 = median(e1), mh = median(hs);
     const double mx = *std::max_element(e0.begin(), e0.end()), mp = median(epos);
