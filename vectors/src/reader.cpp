@@ -95,28 +95,21 @@ void LineReader::check_id(const std::string& id) {
   ++count_;
 }
 
-bool VectorReader::next(Vector& v) {
+template <typename Record, typename Parse>
+bool LineReader::next_record(Record& rec, Parse parse) {
   std::string_view text;
   if (!next_line(text)) return false;
-  if (auto e = detail::parse_vector(text, v)) {
+  if (auto e = parse(text, rec)) {
     if (e->syntax && last_line_unterminated())
       fail("truncated last line (no newline at end of file): " + e->message);
     fail(e->message);
   }
-  check_id(v.id);
+  check_id(rec.id);
   return true;
 }
 
-bool ResultReader::next(Result& r) {
-  std::string_view text;
-  if (!next_line(text)) return false;
-  if (auto e = detail::parse_result(text, r)) {
-    if (e->syntax && last_line_unterminated())
-      fail("truncated last line (no newline at end of file): " + e->message);
-    fail(e->message);
-  }
-  check_id(r.id);
-  return true;
-}
+bool VectorReader::next(Vector& v) { return next_record(v, detail::parse_vector); }
+
+bool ResultReader::next(Result& r) { return next_record(r, detail::parse_result); }
 
 }  // namespace quadcheck::vectors

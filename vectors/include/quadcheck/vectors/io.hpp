@@ -176,6 +176,10 @@ class LineReader {
   // True when the last line returned had no newline after it.
   bool last_line_unterminated() const { return unterminated_; }
   [[noreturn]] void fail(const std::string& message) const;
+  // The record on the next line, parsed by `parse`: the one loop of both
+  // readers (defined and instantiated in reader.cpp).
+  template <typename Record, typename Parse>
+  bool next_record(Record& rec, Parse parse);
 
  private:
   void read_header();
