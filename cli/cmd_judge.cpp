@@ -260,6 +260,7 @@ json summary_json(const JudgeArgs& a, const core::Profile& prof, const std::stri
   o["backend"] = backend;
   o["profile"] = core::profile_name(prof);
   o["profile_spec"] = core::to_spec(prof);
+  o["bound_method"] = a.bound_method;
   o["vectors"] = s.vectors;
   o["unexplained"] = s.unexplained();
   o["bound_bugs"] = s.bound_bugs;
@@ -398,6 +399,10 @@ int run_judge(const JudgeArgs& a) {
     if (!prof) throw std::runtime_error("quadcheck judge: bad --profile \"" + a.profile + "\" (see --help)");
   }
   if (a.batch == 0) throw std::runtime_error("quadcheck judge: --batch must be at least 1");
+  qo::BoundMethod method{};
+  if (!qo::parse_method(a.bound_method, &method))
+    throw std::runtime_error("quadcheck judge: bad --bound-method \"" + a.bound_method +
+                             "\" (enclosure or running)");
   unsigned threads = a.threads;
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
 
@@ -421,6 +426,8 @@ int run_judge(const JudgeArgs& a) {
 
   qo::reset_counters();
   qo::Options opt;
+  opt.bound_method = method;
+  params["bound_method"] = qo::method_name(method);
   Summary summary;
   Progress progress("judge", "vectors");
   // Two batches: while one is judged (on `threads` workers), the next is read
@@ -556,6 +563,12 @@ void register_judge(CLI::App& app) {
   cmd->add_option("--profile,-p", args->profile,
                   "Core profile to judge under (as for eval); default: the profile the results name "
                   "(all must name the same), or intended when they name none");
+  cmd->add_option("--bound-method", args->bound_method,
+                  "How the rigorous error bound is computed: enclosure (the exact values enclosed by the "
+                  "certified double filter; within a few 2^-50 of the error) or running (running error "
+                  "analysis of every float operation: what the operations could accumulate); "
+                  "docs/error-analysis.md")
+      ->capture_default_str();
   cmd->add_option("--threads,-t", args->threads, "Worker threads; 0 = one per hardware thread")
       ->capture_default_str();
   cmd->add_option("--batch", args->batch, "Vectors read and judged at a time (bounds memory)")

@@ -11,6 +11,7 @@ struct JudgeArgs {
   std::string results;     // result file of any backend
   std::string out;         // judgement file; OUT.summary.json beside it
   std::string profile;     // empty: the results' own profile
+  std::string bound_method = "enclosure";  // oracle::BoundMethod by name
   unsigned threads = 0;    // 0: one per hardware thread
   std::size_t batch = 4096;
   bool fail_on_unexplained = false;

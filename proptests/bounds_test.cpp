@@ -309,12 +309,14 @@ QC_PROP(Bounds, HitPointOnSurfaceWithinBound, 2000, ()) {
   RC_CLASSIFY(!finite(ea), "(a)'s enclosure not finite");
   if (finite(ea)) RC_ASSERT(contains_zero(ea));
 
+  const auto method = *rc::gen::element(qo::BoundMethod::kEnclosure, qo::BoundMethod::kRunning);
+  RC_TAG(qo::method_name(method));
   int boxes = 0, not_same = 0, unbounded = 0;
   double widest = 0;  // max over the boxes of bound.point[k] / |p_k|
   for (const auto& preset : core::kPresets) {
     core::Trace tr;
     core::evaluate(v.input(), preset.profile, &tr);
-    const qo::VectorBounds b = qo::bound(v, tr, preset.profile);
+    const qo::VectorBounds b = qo::bound(v, tr, preset.profile, method);
     RC_ASSERT(b.defined);
     const qo::BoundsCheck c = qo::check(v, tr, preset.profile, b);
     // The bound's point is about (a)'s hit: only when the kernel's hit is (a)'s.
@@ -363,13 +365,15 @@ QC_PROP(Bounds, HitPointOnSurfaceWithinBound, 2000, ()) {
 // docs/properties.md, "The error never exceeds the bound; flips only where at risk".
 QC_PROP(Bounds, ErrorWithinBoundFlipsOnlyAtRisk, 3000, ()) {
   const qv::Vector v = *gen_adversarial();
+  const auto method = *rc::gen::element(qo::BoundMethod::kEnclosure, qo::BoundMethod::kRunning);
+  RC_TAG(qo::method_name(method));
   bool any_flip = false, any_risk = false, any_defined = false;
   for (const auto& preset : core::kPresets) {
     core::Trace tr;
     const core::Output out = core::evaluate(v.input(), preset.profile, &tr);
     qo::VectorBounds b;
     try {
-      b = qo::bound(v, tr, preset.profile);
+      b = qo::bound(v, tr, preset.profile, method);
     } catch (const std::exception& ex) {
       RC_FAIL(std::string(preset.name) + std::string(": bound() threw: ") + ex.what());
     }

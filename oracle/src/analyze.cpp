@@ -95,20 +95,9 @@ bool fast_decide(QuadState& s, const core::Ray& ray, double eps) {
     qi.sign_a = to_sign(sa), qi.sign_disc = Sign::kNeg;
     return true;
   }
-  const Iv dv{std::fmax(0.0, next_down(fc.D - fc.eD)), next_up(fc.D + fc.eD)};
-  const Iv sq = iv_sqrt(dv);
-  const Iv bv = iv_around(fc.B, fc.eB);
-  const bool bpos = fc.B >= 0;
-  // q = -B - sign(B) sqrt(D) has no cancellation; (-B -+ sqrt D)/(2A) are
-  // q/(2A) and 2C/q (their product is C/A). These identities hold for the
-  // exact values whatever the true sign of B, so the enclosures are valid.
-  const Iv qv = bpos ? iv_sub(iv_neg(bv), sq) : iv_add(iv_neg(bv), sq);
-  if (iv_contains_zero(qv)) return false;
-  const Iv r1 = iv_div(qv, iv_scale(iv_around(fc.A, fc.eA), 2));
-  const Iv r2 = iv_div(iv_scale(iv_around(fc.C, fc.eC), 2), qv);
-  const Iv t0 = bpos ? r1 : r2;  // (-B - sqrt D)/(2A)
-  const Iv t1 = bpos ? r2 : r1;  // (-B + sqrt D)/(2A)
-  if (!iv_finite(t0) || !iv_finite(t1)) return false;
+  RootEnclosure re;
+  if (!enclose_roots(fc, &re)) return false;
+  const Iv t0 = re.t0, t1 = re.t1;
   const Iv sm = sa > 0 ? t0 : t1, lg = sa > 0 ? t1 : t0;
   const int cs = iv_vs(sm, eps), cg = iv_vs(lg, eps);
   if (cs == 0 || cg == 0) return false;
@@ -202,15 +191,10 @@ bool word_of(const Iv& v, float* out) {
 bool fast_outputs(Which which, const QuadState& s, Candidate c, const core::Ray& ray,
                   const core::Profile& prof, Reference& out) {
   const Iv t = s.interval(c);
-  Iv p[3], n[3];
-  for (std::size_t k = 0; k < 3; ++k)
-    p[k] = iv_add(iv_point(ray.origin[k]), iv_scale(t, ray.direction[k]));
-  for (std::size_t r = 0; r < 3; ++r) {
-    Iv acc = iv_point(s.q[core::layout::kGradientRows[r][3]]);
-    for (std::size_t k = 0; k < 3; ++k) acc = iv_add(acc, iv_scale(p[k], s.q[core::layout::kGradientRows[r][k]]));
-    n[r] = acc;
-  }
-  const Iv norm2 = iv_add(iv_add(iv_sqr(n[0]), iv_sqr(n[1])), iv_sqr(n[2]));
+  const HitEnclosure h = enclose_hit(s.q, ray, t);
+  const Iv* p = h.p;
+  const Iv* n = h.n;
+  const Iv norm2 = h.norm2;
   if (!iv_finite(norm2) || !(norm2.lo > 0)) return false;
   Iv nn[3];
   if (which == Which::kGeometric) {

@@ -73,6 +73,20 @@ const char* decision_name(Decision d) {
   return "?";
 }
 
+const char* method_name(BoundMethod m) {
+  switch (m) {
+    case BoundMethod::kEnclosure: return "enclosure";
+    case BoundMethod::kRunning: return "running";
+  }
+  return "?";
+}
+
+bool parse_method(const std::string& s, BoundMethod* out) {
+  for (BoundMethod m : {BoundMethod::kEnclosure, BoundMethod::kRunning})
+    if (s == method_name(m)) return *out = m, true;
+  return false;
+}
+
 const char* field_name(Field f) {
   switch (f) {
     case Field::kA: return "A";
@@ -127,6 +141,16 @@ constexpr double kSafety = 1 + 0x1p-40;
 inline double fix(double e) {
   const double r = e * kSafety + dmin(e, kTiny);
   return r == r ? r : std::numeric_limits<double>::infinity();
+}
+
+// Rounding a bound up without branches or bit operations: every bound below
+// is a nonnegative double from at most three round-to-nearest operations on
+// exact data, each >= the exact result times (1 - 2^-53) (a subnormal
+// difference or sum is exact), and (1 - 2^-53)^4 (1 + 2^-50) > 1; a zero
+// stays zero. NaN (an infinite operand) becomes +inf.
+inline double up(double e) {
+  const double r = e * (1 + 0x1p-50);
+  return r < kInf ? r : kInf;
 }
 
 // Enclosure of the exact value x with |x^ - x| <= e.
@@ -268,22 +292,26 @@ struct AOps {
 };
 
 // Risk of "x < k" (strict) flipping between the kernel float x^ and the exact x.
-bool risk_lt(float xf, double e, double k) {
+// Risk of "x < k" (strict) flipping between the kernel float x^ and the
+// exact x, |x^ - x| <= e: x^ < k and x^ + e >= k, or x^ >= k and x^ - e < k.
+// Both are e >= |x^ - k| (the second strictly); the test below flags at
+// least those (up(e) >= RN(|x^ - k|) whenever e >= |x^ - k|, since RN is
+// at most (1 + 2^-53) above), and never when e == 0 (then x = x^).
+bool near_threshold(float xf, double e, double k) {
   if (!std::isfinite(xf) || !(e < kInf)) return true;
-  const double x = xf;
-  return x < k ? hi_of(x, e) >= k : lo_of(x, e) < k;
+  const double d = static_cast<double>(xf) - k;
+  return e > 0 && up(e) >= (d < 0 ? -d : d);
 }
-// Risk of "x > k" flipping.
-bool risk_gt(float xf, double e, double k) {
-  if (!std::isfinite(xf) || !(e < kInf)) return true;
-  const double x = xf;
-  return x > k ? lo_of(x, e) <= k : hi_of(x, e) > k;
-}
+inline bool risk_lt(float xf, double e, double k) { return near_threshold(xf, e, k); }
+// Risk of "x > k" flipping: the same test.
+inline bool risk_gt(float xf, double e, double k) { return near_threshold(xf, e, k); }
 
 struct QuadOut {
   QuadBounds b;
   bool has_cand = false;
   Fv cand{0, 0};
+  bool cand_enclosed = false;  // kEnclosure: cand_x encloses the candidate's exact value
+  detail::Iv cand_x{0, 0};
 };
 
 [[noreturn]] void mismatch(const char* what) {
@@ -291,10 +319,102 @@ struct QuadOut {
                               what + ")");
 }
 
+// One quadric's seven kernel floats with their (fixed) bounds.
+struct QuadVals {
+  Fv A, B, C, disc, ds, t0, t1;
+  bool roots_enclosed = false;  // kEnclosure: t0x, t1x enclose the exact roots
+  detail::Iv t0x{0, 0}, t1x{0, 0};
+};
+
+// The tests of the listing on the kernel's floats (under the profile's
+// comparisons), the decisions at risk, and the candidate. The floats must
+// take the trace's branch.
 template <typename A>
-QuadOut quad(const float* q, const core::Ray& ray, double eps, core::EpsCompare epsmode,
-             const core::QuadTrace& tr) {
-  using namespace core::layout;
+QuadOut decide(const QuadVals& qv, double eps, core::EpsCompare epsmode, const core::QuadTrace& tr) {
+  QuadOut out;
+  QuadBounds& qb = out.b;
+  qb.branch = tr.branch;
+  qb.A = qv.A.e, qb.B = qv.B.e, qb.C = qv.C.e;
+  qb.disc = qb.ds = qb.t0 = qb.t1 = kNaN;
+  qb.candidate_bound = kNaN;
+  // A == 0 (a NaN A goes on).
+  const Fv& Aq = qv.A;
+  qb.at_risk_a_zero = !std::isfinite(Aq.v) || !(Aq.e < kInf) ||
+                      (Aq.v == 0 ? Aq.e > 0 : std::fabs(static_cast<double>(Aq.v)) <= Aq.e);
+  if (A::eq(Aq.v, 0.0F)) {
+    if (tr.branch != core::Branch::kAZero) mismatch("branch");
+    return out;
+  }
+  qb.disc = qv.disc.e;
+  qb.at_risk_disc_sign = risk_lt(qv.disc.v, qv.disc.e, 0.0);
+  if (A::lt(qv.disc.v, 0.0F)) {
+    if (tr.branch != core::Branch::kDiscNegative) mismatch("branch");
+    return out;
+  }
+  qb.ds = qv.ds.e, qb.t0 = qv.t0.e, qb.t1 = qv.t1.e;
+  qb.at_risk_t1_eps = risk_lt(qv.t1.v, qv.t1.e, eps);
+  core::Branch br;
+  if (core::below_epsilon<A>(qv.t1.v, epsmode)) {
+    br = core::Branch::kBehind;
+  } else {
+    qb.at_risk_t0_eps = risk_gt(qv.t0.v, qv.t0.e, eps);
+    br = core::above_epsilon<A>(qv.t0.v, epsmode) ? core::Branch::kNearRoot : core::Branch::kFarRoot;
+  }
+  if (br != tr.branch) mismatch("branch");
+  if (br != core::Branch::kBehind) {
+    out.has_cand = true;
+    out.cand = br == core::Branch::kNearRoot ? qv.t0 : qv.t1;
+    out.cand_enclosed = qv.roots_enclosed;
+    out.cand_x = br == core::Branch::kNearRoot ? qv.t0x : qv.t1x;
+    qb.candidate = out.cand.v;
+    qb.candidate_bound = out.cand.e;
+    qb.at_risk_cap = risk_lt(out.cand.v, out.cand.e, kCap);
+  }
+  return out;
+}
+
+// ---- Method kEnclosure: the exact values enclosed in double ------------------
+
+// |k - x| for every x with |x - m| <= e: |k - m| + e (two roundings).
+inline double dist_around(float k, double m, double e) {
+  const double d = static_cast<double>(k) - m;
+  return up((d < 0 ? -d : d) + e);
+}
+// |k - x| for every x in the enclosure (one rounding).
+inline double dist(float k, const detail::Iv& x) {
+  const double kd = k;
+  const double a = kd - x.lo, b = x.hi - kd;
+  return up(a > b ? a : b);
+}
+
+// The trace's floats against the certified filter's enclosures of the exact
+// values (fast.hpp: stage 1 for A, B, C, disc; stage 2 for the roots).
+QuadVals quad_enclosure(const float* q, const core::Ray& ray, const core::QuadTrace& tr) {
+  const detail::FastCoeffs fc = detail::fast_coeffs(q, ray);
+  QuadVals qv{};
+  qv.A = {tr.A, dist_around(tr.A, fc.A, fc.eA)};
+  qv.B = {tr.B, dist_around(tr.B, fc.B, fc.eB)};
+  qv.C = {tr.C, dist_around(tr.C, fc.C, fc.eC)};
+  if (tr.branch == core::Branch::kAZero) return qv;
+  qv.disc = {tr.disc, dist_around(tr.disc, fc.D, fc.eD)};
+  if (tr.branch == core::Branch::kDiscNegative) return qv;
+  detail::RootEnclosure re;
+  if (detail::enclose_roots(fc, &re)) {
+    qv.ds = {tr.ds, dist(tr.ds, re.ds)};
+    qv.t0 = {tr.t0, dist(tr.t0, re.t0)};
+    qv.t1 = {tr.t1, dist(tr.t1, re.t1)};
+    qv.roots_enclosed = true;
+    qv.t0x = re.t0, qv.t1x = re.t1;
+  } else {
+    qv.ds = {tr.ds, kInf}, qv.t0 = {tr.t0, kInf}, qv.t1 = {tr.t1, kInf};
+  }
+  return qv;
+}
+
+// ---- Method kRunning: running error analysis, operation by operation ---------
+
+template <typename A>
+QuadVals quad_running(const float* q, const core::Ray& ray, const core::QuadTrace& tr) {
   using O = Ops<A>;
   // The listing's order, operation for operation: the model's own code
   // (core::quadratic) run on values that carry their error bound.
@@ -303,31 +423,15 @@ QuadOut quad(const float* q, const core::Ray& ray, double eps, core::EpsCompare 
   auto mul3 = [](Fv x, Fv y, Fv z) __attribute__((always_inline)) { return O::mul(O::mul(x, y), z); };
   // Stored, tested and used from here on: the safe (fixed) bounds.
   Aq.e = O::fixv(Aq), Bq.e = O::fixv(Bq), Cq.e = O::fixv(Cq);
-
   if (!same_float(Aq.v, tr.A) || !same_float(Bq.v, tr.B) || !same_float(Cq.v, tr.C)) mismatch("A, B, C");
-
-  QuadOut out;
-  QuadBounds& qb = out.b;
-  qb.branch = tr.branch;
-  qb.A = Aq.e, qb.B = Bq.e, qb.C = Cq.e;
-  qb.disc = qb.ds = qb.t0 = qb.t1 = kNaN;
-  qb.candidate_bound = kNaN;
-  // A == 0 (a NaN A goes on).
-  qb.at_risk_a_zero = !std::isfinite(Aq.v) || !(Aq.e < kInf) ||
-                      (Aq.v == 0 ? Aq.e > 0 : std::fabs(static_cast<double>(Aq.v)) <= Aq.e);
-  if (A::eq(Aq.v, 0.0F)) {
-    if (tr.branch != core::Branch::kAZero) mismatch("branch");
-    return out;
-  }
+  QuadVals qv{};
+  qv.A = Aq, qv.B = Bq, qv.C = Cq;
+  if (A::eq(Aq.v, 0.0F)) return qv;
   Fv disc = O::sub(O::mul(Bq, Bq), mul3(four, Aq, Cq));
   disc.e = O::fixv(disc);
   if (!same_float(disc.v, tr.disc)) mismatch("disc");
-  qb.disc = disc.e;
-  qb.at_risk_disc_sign = risk_lt(disc.v, disc.e, 0.0);
-  if (A::lt(disc.v, 0.0F)) {
-    if (tr.branch != core::Branch::kDiscNegative) mismatch("branch");
-    return out;
-  }
+  qv.disc = disc;
+  if (A::lt(disc.v, 0.0F)) return qv;
   Fv ds = O::sqrt(disc);
   ds.e = O::fixv(ds);
   const Fv two_a = O::mul(two, Aq);
@@ -336,34 +440,68 @@ QuadOut quad(const float* q, const core::Ray& ray, double eps, core::EpsCompare 
   Fv t1 = O::div(O::add(minus_b, ds), two_a);
   t0.e = O::fixv(t0), t1.e = O::fixv(t1);
   if (!same_float(ds.v, tr.ds) || !same_float(t0.v, tr.t0) || !same_float(t1.v, tr.t1)) mismatch("roots");
-  qb.ds = ds.e, qb.t0 = t0.e, qb.t1 = t1.e;
-  qb.at_risk_t1_eps = risk_lt(t1.v, t1.e, eps);
-  core::Branch br;
-  if (core::below_epsilon<A>(t1.v, epsmode)) {
-    br = core::Branch::kBehind;
-  } else {
-    qb.at_risk_t0_eps = risk_gt(t0.v, t0.e, eps);
-    br = core::above_epsilon<A>(t0.v, epsmode) ? core::Branch::kNearRoot : core::Branch::kFarRoot;
-  }
-  if (br != tr.branch) mismatch("branch");
-  if (br != core::Branch::kBehind) {
-    out.has_cand = true;
-    out.cand = br == core::Branch::kNearRoot ? t0 : t1;
-    qb.candidate = out.cand.v;
-    qb.candidate_bound = out.cand.e;
-    qb.at_risk_cap = risk_lt(out.cand.v, out.cand.e, kCap);
-  }
-  return out;
+  qv.ds = ds, qv.t0 = t0, qv.t1 = t1;
+  return qv;
 }
-
 
 // |estimate| for a nonnegative float input: the bit trick with the sign bit cleared.
 float estimate_magnitude(float n, const core::Profile& p) {
   return core::from_bits(core::invsqrt_estimate_bits(core::bits(n), p.read, p.beyond) & ~core::kSignBit);
 }
 
+// kEnclosure's hit: the exact hit enclosed in double from the winner's root
+// enclosure (fast.hpp, enclose_hit), then (a)'s inverse square root: the
+// bit trick on N_f, the float nearest the exact |n|^2, whose range is that
+// of the floats of the |n|^2 enclosure (RN is monotone, so is the estimate:
+// docs/invsqrt.md), and the Newton step exact at the exact |n|^2. Each bound
+// is the farthest point of the enclosure from the trace's float (the normal's
+// float is the kernel's n * y under the profile).
 template <typename A>
-VectorBounds run(const vectors::Vector& v, const core::Trace& tr, const core::Profile& prof) {
+void hit_enclosure(VectorBounds& vb, const float* q, const core::Ray& ray, const core::Trace& tr,
+                   const core::Profile& prof, bool enclosed, const detail::Iv& tx) {
+  using namespace detail;
+  vb.invsqrt_estimate_certain = false;
+  if (!enclosed) {
+    vb.t = kInf, vb.norm2 = kInf, vb.invsqrt = kInf;
+    vb.point = vb.normal = vb.gradient = {kInf, kInf, kInf};
+    return;
+  }
+  const HitEnclosure h = enclose_hit(q, ray, tx);
+  for (std::size_t k = 0; k < 3; ++k) {
+    vb.point[k] = dist(tr.point[k], h.p[k]);
+    vb.gradient[k] = dist(tr.gradient[k], h.n[k]);
+  }
+  vb.norm2 = dist(tr.norm2, h.norm2);
+  Iv y{0, 0};
+  bool have_y = false;
+  if (iv_finite(h.norm2)) {
+    // |n|^2 >= 0, and RN of an exact 0 is +0 (a lower end -2^-1074 would
+    // give -0, whose estimate is not on the positive floats' monotone line).
+    const float flo = static_cast<float>(std::fmax(0.0, h.norm2.lo)), fhi = static_cast<float>(h.norm2.hi);
+    if (std::isfinite(fhi)) {
+      const float ea = core::from_bits(core::invsqrt_estimate_bits(core::bits(flo), prof.read, prof.beyond));
+      const float eb = core::from_bits(core::invsqrt_estimate_bits(core::bits(fhi), prof.read, prof.beyond));
+      if (std::signbit(ea) == std::signbit(eb) && std::isfinite(ea) && std::isfinite(eb)) {
+        // The estimates of the floats between flo and fhi lie between ea and eb.
+        const double a = ea, b = eb;
+        const Iv y0{a < b ? a : b, a < b ? b : a};
+        vb.invsqrt_estimate_certain = core::bits(ea) == core::bits(eb);
+        y = iv_mul(y0, iv_sub(iv_point(1.5), iv_mul(iv_scale(h.norm2, 0.5), iv_sqr(y0))));
+        have_y = iv_finite(y);
+      }
+    }
+  }
+  if (!have_y) {
+    vb.invsqrt = kInf;
+    vb.normal = {kInf, kInf, kInf};
+    return;
+  }
+  vb.invsqrt = dist(tr.mod.result, y);
+  for (std::size_t r = 0; r < 3; ++r) vb.normal[r] = dist(A::mul(tr.gradient[r], tr.mod.result), iv_mul(h.n[r], y));
+}
+
+template <typename A>
+VectorBounds run(const vectors::Vector& v, const core::Trace& tr, const core::Profile& prof, BoundMethod method) {
   VectorBounds vb;
   const std::size_t n = static_cast<std::size_t>(v.num_quads);
   if (tr.evaluated != v.num_quads) mismatch("quadric count");
@@ -373,10 +511,16 @@ VectorBounds run(const vectors::Vector& v, const core::Trace& tr, const core::Pr
   vb.index = tr.index;
   std::array<Fv, core::layout::kMaxQuads> cand{};
   std::array<char, core::layout::kMaxQuads> has{};
+  bool win_enclosed = false;
+  detail::Iv win_x{0, 0};
   for (std::size_t x = 0; x < n; ++x) {
-    QuadOut qo = quad<A>(v.quads[x].data(), v.ray, eps, prof.eps, tr.quads[x]);
+    const float* q = v.quads[x].data();
+    const core::QuadTrace& qt = tr.quads[x];
+    const QuadVals qv = method == BoundMethod::kEnclosure ? quad_enclosure(q, v.ray, qt) : quad_running<A>(q, v.ray, qt);
+    const QuadOut qo = decide<A>(qv, eps, prof.eps, qt);
     has[x] = qo.has_cand;
     cand[x] = qo.cand;
+    if (static_cast<std::int32_t>(x) == tr.index) win_enclosed = qo.cand_enclosed, win_x = qo.cand_x;
     const QuadBounds& qb = qo.b;
     const auto xi = static_cast<std::int32_t>(x);
     if (qb.at_risk_a_zero) vb.at_risk.push_back({Decision::kAZero, xi});
@@ -389,19 +533,26 @@ VectorBounds run(const vectors::Vector& v, const core::Trace& tr, const core::Pr
   // The scan. Enclosures of the candidates' exact values; another candidate
   // whose enclosure meets the winner's (and may be below the cap) may be the
   // exact nearest (ties included: the first index wins).
-  auto lo = [&](std::size_t x) {
-    return std::isfinite(cand[x].v) && cand[x].e < kInf ? lo_of(cand[x].v, cand[x].e) : -kInf;
-  };
-  auto hi = [&](std::size_t x) {
-    return std::isfinite(cand[x].v) && cand[x].e < kInf ? hi_of(cand[x].v, cand[x].e) : kInf;
-  };
+  // Two enclosures meet when |c_x - c_w| <= e_x + e_w (tested as near_threshold
+  // does, flagging at least those); c_x may be below the cap when c_x - e_x < kCap.
+  auto finite = [&](std::size_t x) { return std::isfinite(cand[x].v) && cand[x].e < kInf; };
   const int w = tr.index;
   if (w >= 0) {
     const auto wu = static_cast<std::size_t>(w);
     if (!has[wu]) mismatch("winner");
-    const double lw = lo(wu), hw = hi(wu);
-    for (std::size_t x = 0; x < n; ++x)
-      if (x != wu && has[x] && lo(x) < kCap && lo(x) <= hw && lw <= hi(x)) vb.at_risk_nearest = true;
+    const bool fw = finite(wu);
+    const double cw = cand[wu].v, ew = cand[wu].e;
+    for (std::size_t x = 0; x < n; ++x) {
+      if (x == wu || !has[x]) continue;
+      if (!fw || !finite(x)) {
+        vb.at_risk_nearest = true;
+        continue;
+      }
+      const double cx = cand[x].v, ex = cand[x].e;
+      const bool below_cap = cx < kCap || (ex > 0 && up(ex) >= cx - kCap);
+      const double d = cx - cw;
+      if (below_cap && up(ex + ew) >= (d < 0 ? -d : d)) vb.at_risk_nearest = true;
+    }
     if (vb.at_risk_nearest) vb.at_risk.push_back({Decision::kNearest, w});
   }
   for (std::size_t x = 0; x < n; ++x)
@@ -417,6 +568,10 @@ VectorBounds run(const vectors::Vector& v, const core::Trace& tr, const core::Pr
   if (!same_float(t.v, tr.t_final)) mismatch("t_final");
   vb.t = t.e;
   const float* q = v.quads[static_cast<std::size_t>(w)].data();
+  if (method == BoundMethod::kEnclosure) {
+    hit_enclosure<A>(vb, q, v.ray, tr, prof, win_enclosed, win_x);
+    return vb;
+  }
   const AOps<A> X{t.e};
   const Av ta{t.v, 1.0, 0.0};
   Av p[3], nv[3];
@@ -480,16 +635,17 @@ VectorBounds run(const vectors::Vector& v, const core::Trace& tr, const core::Pr
 
 }  // namespace
 
-VectorBounds bound(const vectors::Vector& v, const core::Trace& trace, const core::Profile& profile) {
+VectorBounds bound(const vectors::Vector& v, const core::Trace& trace, const core::Profile& profile,
+                   BoundMethod method) {
   if (detail::domain_of(v) != Domain::kOk) return VectorBounds{};
-  return core::with_arith(profile, [&]<typename A>() { return run<A>(v, trace, profile); });
+  return core::with_arith(profile, [&]<typename A>() { return run<A>(v, trace, profile, method); });
 }
 
-VectorBounds bound(const vectors::Vector& v, const core::Profile& profile) {
+VectorBounds bound(const vectors::Vector& v, const core::Profile& profile, BoundMethod method) {
   if (detail::domain_of(v) != Domain::kOk) return VectorBounds{};
   core::Trace tr;
   core::evaluate(v.input(), profile, &tr);
-  return bound(v, tr, profile);
+  return bound(v, tr, profile, method);
 }
 
 }  // namespace quadcheck::oracle

@@ -188,6 +188,45 @@ inline Iv iv_around(double x, double e) {
   return {next_down(x - e), next_up(x + e)};
 }
 
+// ---- Stage 2: enclosures of the exact roots ----------------------------------
+
+// sqrt(disc), t0 = (-B - sqrt disc)/(2A) and t1 = (-B + sqrt disc)/(2A) of
+// the exact A, B, C, from stage 1's bounds, when the exact A != 0 and the
+// exact disc >= 0; the disc enclosure is cut at 0, so with a negative exact
+// disc they enclose the continuation sqrt(max(0, disc)). q = -B - sign(B) sqrt(D)
+// has no cancellation, and the roots are q/(2A) and 2C/q (their product is
+// C/A): these identities hold for the exact values whatever the true sign of
+// B, so the enclosures are valid; when q's enclosure contains 0 (B and disc
+// both near 0) the textbook quotients are used instead. False when A's
+// enclosure contains 0 or an enclosure is not finite.
+struct RootEnclosure {
+  Iv ds, t0, t1;
+};
+inline bool enclose_roots(const FastCoeffs& fc, RootEnclosure* out) {
+  const Iv two_a = iv_scale(iv_around(fc.A, fc.eA), 2);
+  if (iv_contains_zero(two_a)) return false;
+  const double dhi = std::fmax(0.0, fc.eD == 0 ? fc.D : next_up(fc.D + fc.eD));
+  const Iv sq = iv_sqrt({fc.eD == 0 ? std::fmax(0.0, fc.D) : std::fmax(0.0, next_down(fc.D - fc.eD)), dhi});
+  const Iv bv = iv_around(fc.B, fc.eB);
+  const Iv minus_b = iv_neg(bv);
+  const bool bpos = fc.B >= 0;
+  const Iv qv = bpos ? iv_sub(minus_b, sq) : iv_add(minus_b, sq);
+  RootEnclosure r;
+  r.ds = sq;
+  if (!iv_contains_zero(qv)) {
+    const Iv r1 = iv_div(qv, two_a);
+    const Iv r2 = iv_div(iv_scale(iv_around(fc.C, fc.eC), 2), qv);
+    r.t0 = bpos ? r1 : r2;
+    r.t1 = bpos ? r2 : r1;
+  } else {
+    r.t0 = iv_div(iv_sub(minus_b, sq), two_a);
+    r.t1 = iv_div(iv_add(minus_b, sq), two_a);
+  }
+  if (!iv_finite(r.ds) || !iv_finite(r.t0) || !iv_finite(r.t1)) return false;
+  *out = r;
+  return true;
+}
+
 // Three-way sign with a bound: M == 0 means the value is exactly zero (every
 // term is zero: no term underflows); |x^| > e decides; otherwise unknown (2).
 inline int sign_with_bound(double x, double e, double m) {
@@ -195,6 +234,24 @@ inline int sign_with_bound(double x, double e, double m) {
   if (x > e) return 1;
   if (x < -e) return -1;
   return 2;
+}
+
+// The exact hit for an enclosure t of the exact root: the point p = o + t d,
+// the half gradient n = rows (p, 1) (the kernel's matrix rows,
+// core::layout::kGradientRows) and |n|^2, from the unflushed input words.
+struct HitEnclosure {
+  Iv p[3], n[3], norm2;
+};
+inline HitEnclosure enclose_hit(const float* q, const core::Ray& ray, const Iv& t) {
+  HitEnclosure h;
+  for (std::size_t k = 0; k < 3; ++k) h.p[k] = iv_add(iv_point(ray.origin[k]), iv_scale(t, ray.direction[k]));
+  for (std::size_t r = 0; r < 3; ++r) {
+    Iv acc = iv_point(q[core::layout::kGradientRows[r][3]]);
+    for (std::size_t k = 0; k < 3; ++k) acc = iv_add(acc, iv_scale(h.p[k], q[core::layout::kGradientRows[r][k]]));
+    h.n[r] = acc;
+  }
+  h.norm2 = iv_add(iv_add(iv_sqr(h.n[0]), iv_sqr(h.n[1])), iv_sqr(h.n[2]));
+  return h;
 }
 
 }  // namespace quadcheck::oracle::detail

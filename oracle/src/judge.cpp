@@ -222,7 +222,7 @@ void attach_bound(Judgement& j, const vectors::Vector& v, const core::Trace& tr,
                      core::profile_name(opt.profile) + ", so the model's bound says nothing about them";
     return;
   }
-  j.bounds = bound(v, tr, opt.profile);
+  j.bounds = bound(v, tr, opt.profile, opt.bound_method);
   if (!j.bounds.defined) {
     j.bound_reason = "no bound (the trace's status is not ok)";
     return;

@@ -10,8 +10,10 @@
 //  * tightness: bound / observed per family and field (median, 99th
 //    percentile) printed as a table; the median on the well-conditioned
 //    families must stay within 10x.
-// 300k vectors by default (~12 s Release on 2 cores); QUADCHECK_SCALE
-// multiplies the count (>= 4 for the nightly 1M+), QUADCHECK_SEED varies it.
+// For both methods of bound() (BoundMethod): 300k vectors for the enclosure
+// (the judge's) and 100k for the running analysis by default (~13 s Release
+// on 2 cores); QUADCHECK_SCALE multiplies the counts (>= 4 for the nightly
+// 1M+), QUADCHECK_SEED varies them.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -107,12 +109,14 @@ bool is_flip(Class c) {
          c == Class::kFlipNearest || c == Class::kFlipCap;
 }
 
-TEST(BoundsSoundness, GeneratedVectors) {
+// `base` vectors at scale 1, bounded by `method`.
+void soundness(oracle::BoundMethod method, double base) {
   const char* scale_env = std::getenv("QUADCHECK_SCALE");
   const double scale = scale_env ? std::atof(scale_env) : 1.0;
   const char* seed_env = std::getenv("QUADCHECK_SEED");
   const std::uint64_t seed = seed_env ? std::strtoull(seed_env, nullptr, 0) : 4u;
-  const auto total = static_cast<std::uint64_t>(300'000 * scale);
+  const auto total = static_cast<std::uint64_t>(base * scale);
+  std::printf("method %s\n", oracle::method_name(method));
   constexpr int kThreads = 2;
   Stats st;
   std::atomic<std::uint64_t> violations{0}, unflagged{0}, flips_total{0}, mismatch_throws{0};
@@ -131,7 +135,7 @@ TEST(BoundsSoundness, GeneratedVectors) {
       const core::Output out = core::evaluate(v.input(), prof, &tr);
       oracle::VectorBounds b;
       try {
-        b = oracle::bound(v, tr, prof);
+        b = oracle::bound(v, tr, prof, method);
       } catch (const std::exception& e) {
         mismatch_throws.fetch_add(1);
         std::lock_guard<std::mutex> lk(print);
@@ -210,11 +214,16 @@ TEST(BoundsSoundness, GeneratedVectors) {
       Cell& c = st.cells[f][k];
       if (c.checked == 0) continue;
       const double med = quantile(c.ratios, 0.5), p99 = quantile(c.ratios, 0.99);
-      std::printf("%-15s %-7s %10.3g %10.3g %9zu %8llu %7llu\n", family_name(static_cast<Family>(f)), kFieldNames[k],
+      std::printf("%-15s %-7s %10.4g %10.4g %9zu %8llu %7llu\n", family_name(static_cast<Family>(f)), kFieldNames[k],
                   med, p99, c.ratios.size(), static_cast<unsigned long long>(c.zero_observed),
                   static_cast<unsigned long long>(c.unbounded));
       if (well_conditioned(static_cast<Family>(f)) && c.ratios.size() > 100) {
         EXPECT_LT(med, 10.0) << family_name(static_cast<Family>(f)) << " " << kFieldNames[k];
+        // The enclosure's half width is a few 2^-50 of the terms' magnitudes,
+        // the typical error a fraction of 2^-24 of them.
+        if (method == oracle::BoundMethod::kEnclosure) {
+          EXPECT_LT(med, 1.0 + 1e-6) << family_name(static_cast<Family>(f)) << " " << kFieldNames[k];
+        }
       }
     }
   }
@@ -229,6 +238,11 @@ TEST(BoundsSoundness, GeneratedVectors) {
   EXPECT_EQ(unflagged.load(), 0u);
   EXPECT_GT(flips_total.load(), 0u);  // the adversarial families do reach flips
 }
+
+// The judge's method (the default): 300k vectors.
+TEST(BoundsSoundness, GeneratedVectorsEnclosure) { soundness(oracle::BoundMethod::kEnclosure, 300'000); }
+// The running error analysis: 100k (its check is the same exact comparison).
+TEST(BoundsSoundness, GeneratedVectorsRunning) { soundness(oracle::BoundMethod::kRunning, 100'000); }
 
 }  // namespace
 }  // namespace quadcheck::bounds_test

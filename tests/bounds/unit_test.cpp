@@ -1,6 +1,11 @@
-// Hand-checkable cases for oracle::bound() (docs/error-analysis.md):
-//  * an exactly computed quadric: every bound is 0 and nothing is at risk;
-//  * a single rounding: the bound is that operation's exact rounding error (times 1 + 2^-40);
+// Hand-checkable cases for oracle::bound() (docs/error-analysis.md), both
+// methods (enclosure, the default; running):
+//  * an exactly computed quadric: every running bound is 0, every enclosure
+//    bound is below 2^-36 of its value, and nothing is at risk;
+//  * a single rounding: the bound is that operation's exact rounding error
+//    (running: times 1 + 2^-40; enclosure: plus 2^-48 of the value);
+//  * a trace from elsewhere: the running replay refuses it, the enclosure
+//    bounds its floats;
 //  * the textbook root formula's cancellation: -B - sqrt(disc) for B < 0,
 //    C small; the small root's relative error grows like B^2/(4AC) (measured
 //    on a constructed family, slope fitted), the large root's does not;
@@ -39,19 +44,20 @@ struct Eval {
   VectorBounds b;
   BoundsCheck c;
 };
-Eval run_bound(const vectors::Vector& v, const core::Profile& p = {}) {
+Eval run_bound(const vectors::Vector& v, const core::Profile& p = {}, BoundMethod m = BoundMethod::kEnclosure) {
   Eval r;
   r.out = core::evaluate(v.input(), p, &r.tr);
-  r.b = bound(v, r.tr, p);
+  r.b = bound(v, r.tr, p, m);
   r.c = check(v, r.tr, p, r.b);
   return r;
 }
 
 constexpr vectors::Coeffs kSphere{1, 0, 0, 0, 1, 0, 0, 1, 0, -1};
 
-TEST(BoundsUnit, ExactlyComputedSphereHasZeroBounds) {
+TEST(BoundsUnit, ExactlyComputedSphereHasZeroRunningBounds) {
   // t = 2: A = 1, B = -6, C = 8, disc = 4, ds = 2, t0 = 2, t1 = 4, all exact in float.
-  const Eval r = run_bound(make({kSphere}, {{-3, 0, 0}, {1, 0, 0}}));
+  const auto v = make({kSphere}, {{-3, 0, 0}, {1, 0, 0}});
+  const Eval r = run_bound(v, {}, BoundMethod::kRunning);
   ASSERT_TRUE(r.b.defined);
   const QuadBounds& q = r.b.quads[0];
   EXPECT_EQ(q.A, 0.0);
@@ -72,20 +78,44 @@ TEST(BoundsUnit, ExactlyComputedSphereHasZeroBounds) {
   EXPECT_TRUE(r.b.invsqrt_estimate_certain);  // |n|^2 = 1 exactly
 }
 
+TEST(BoundsUnit, ExactlyComputedSphereHasNegligibleEnclosureBounds) {
+  // The same exact quadric: the enclosures of the semi-static filter are a
+  // few 2^-50 of the terms' magnitudes wide, so every bound is far below one
+  // float ulp of its value (and above the observed 0), nothing is at risk.
+  const auto v = make({kSphere}, {{-3, 0, 0}, {1, 0, 0}});
+  const Eval r = run_bound(v, {}, BoundMethod::kEnclosure);
+  ASSERT_TRUE(r.b.defined);
+  ASSERT_TRUE(r.c.same_hit);
+  EXPECT_TRUE(r.c.all_within());
+  for (const FieldCheck& fc : r.c.quads[0]) {
+    EXPECT_EQ(fc.observed, 0.0);
+    EXPECT_LE(fc.bound, 0x1p-36 * std::max(1.0, std::fabs(fc.exact)));
+  }
+  EXPECT_LE(r.b.t, 0x1p-36 * 2);
+  for (double p : r.b.point) EXPECT_LE(p, 0x1p-36 * 3);
+  EXPECT_FALSE(r.b.any_at_risk()) << r.b.describe();
+  EXPECT_TRUE(r.b.invsqrt_estimate_certain);
+}
+
 TEST(BoundsUnit, OneRoundingIsBoundedByItsExactError) {
   // A = (1 * dx) * dx with dx = float(1/3): one rounding, no propagation.
   const float dx = 1.0F / 3.0F;
-  const Eval r = run_bound(make({kSphere}, {{-3, 0, 0}, {dx, 0, 0}}));
+  const auto v = make({kSphere}, {{-3, 0, 0}, {dx, 0, 0}});
   const double exact = static_cast<double>(dx) * static_cast<double>(dx);
   const double err = std::fabs(static_cast<double>(dx * dx) - exact);
   ASSERT_GT(err, 0.0);
-  // The exact local error times the one safety factor (1 + 2^-40) of the
-  // round-to-nearest bound arithmetic (bounds.cpp, fix()).
-  EXPECT_GE(r.b.quads[0].A, err);
-  EXPECT_LE(r.b.quads[0].A, err * (1 + 0x1p-39));
-  EXPECT_EQ(r.c.quads[0][0].observed, err);
-  EXPECT_TRUE(r.c.quads[0][0].within);
-  EXPECT_TRUE(r.c.all_within());
+  // Running: the exact local error times the one safety factor (1 + 2^-40)
+  // of the round-to-nearest bound arithmetic (bounds.cpp, fix()).
+  const Eval run = run_bound(v, {}, BoundMethod::kRunning);
+  EXPECT_GE(run.b.quads[0].A, err);
+  EXPECT_LE(run.b.quads[0].A, err * (1 + 0x1p-39));
+  EXPECT_EQ(run.c.quads[0][0].observed, err);
+  EXPECT_TRUE(run.c.all_within());
+  // Enclosure: the error plus the enclosure's half width, 2^-50 |A| here.
+  const Eval enc = run_bound(v, {}, BoundMethod::kEnclosure);
+  EXPECT_GE(enc.b.quads[0].A, err);
+  EXPECT_LE(enc.b.quads[0].A, err + 0x1p-48 * exact);
+  EXPECT_TRUE(enc.c.all_within());
 }
 
 // x^2 - 2x + c from the origin along x: A = 1, B = -2, C = c exactly.
@@ -112,29 +142,33 @@ TEST(BoundsUnit, CancellationInTheSmallRootIsBoundedAndFlaggedNowhere) {
 // the slope of log2(median) against k is 1 (fit), the large root stays flat.
 TEST(BoundsUnit, SmallRootErrorGrowsLikeConditionNumber) {
   vectors::Rng rng(11);
-  std::vector<double> ks, lt0, lb0;
-  std::printf("%4s %14s %14s %14s %14s\n", "k", "med rel t0", "med relbnd t0", "med rel t1", "u/c");
+  std::vector<double> ks, lt0, lb0, lr0;
+  std::printf("%4s %14s %14s %14s %14s %14s\n", "k", "med rel t0", "enclosure t0", "running t0", "med rel t1", "u/c");
   for (int k = 4; k <= 20; k += 2) {
-    std::vector<double> e0, e1, b0;
+    std::vector<double> e0, e1, b0, r0;
     for (int s = 0; s < 400; ++s) {
       const float c = static_cast<float>(std::ldexp(rng.uniform(1, 2), -k));
       const Eval r = run_bound(cancellation(c));
+      const Eval rr = run_bound(cancellation(c), {}, BoundMethod::kRunning);
       ASSERT_TRUE(r.c.all_within());
+      ASSERT_TRUE(rr.c.all_within());
       const FieldCheck& t0 = r.c.quads[0][5];
       const FieldCheck& t1 = r.c.quads[0][6];
       e0.push_back(t0.observed / t0.exact);
       b0.push_back(t0.bound / t0.exact);
+      r0.push_back(rr.c.quads[0][5].bound / t0.exact);
       e1.push_back(t1.observed / t1.exact);
     }
     auto med = [](std::vector<double> v) {
       std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
       return v[v.size() / 2];
     };
-    const double m0 = med(e0), m1 = med(e1), mb = med(b0);
-    std::printf("%4d %14.3g %14.3g %14.3g %14.3g\n", k, m0, mb, m1, std::ldexp(0x1p-24, k));
+    const double m0 = med(e0), m1 = med(e1), mb = med(b0), mr = med(r0);
+    std::printf("%4d %14.3g %14.3g %14.3g %14.3g %14.3g\n", k, m0, mb, mr, m1, std::ldexp(0x1p-24, k));
     ks.push_back(k);
     lt0.push_back(std::log2(m0));
     lb0.push_back(std::log2(mb));
+    lr0.push_back(std::log2(mr));
     EXPECT_LT(m1, 0x1p-23);  // the large root: no cancellation
   }
   auto slope = [&](const std::vector<double>& y) {
@@ -145,10 +179,12 @@ TEST(BoundsUnit, SmallRootErrorGrowsLikeConditionNumber) {
     for (std::size_t i = 0; i < ks.size(); ++i) sxy += (ks[i] - mx) * (y[i] - my), sxx += (ks[i] - mx) * (ks[i] - mx);
     return sxy / sxx;
   };
-  const double s_obs = slope(lt0), s_bnd = slope(lb0);
-  std::printf("slope of log2(median relative error of t0) vs k: observed %.3f, bound %.3f\n", s_obs, s_bnd);
+  const double s_obs = slope(lt0), s_bnd = slope(lb0), s_run = slope(lr0);
+  std::printf("slope of log2(median relative error of t0) vs k: observed %.3f, enclosure bound %.3f, running bound %.3f\n",
+              s_obs, s_bnd, s_run);
   EXPECT_NEAR(s_obs, 1.0, 0.15);
   EXPECT_NEAR(s_bnd, 1.0, 0.15);
+  EXPECT_NEAR(s_run, 1.0, 0.15);
 }
 
 // ---- Conditioning claims of docs/error-analysis.md, measured ----------------
@@ -452,12 +488,31 @@ TEST(BoundsUnit, OutsideTheDomainIsUndefined) {
   EXPECT_FALSE(bound(v).defined);
 }
 
-TEST(BoundsUnit, MismatchedTraceThrows) {
+TEST(BoundsUnit, RunningReplayMustReproduceTheTrace) {
   const auto v = make({kSphere}, {{-3, 0.1F, 0}, {1, 0.01F, 0}});
   core::Trace tr;
   core::evaluate(v.input(), {}, &tr);
   tr.quads[0].A = 2.0F;
-  EXPECT_THROW(static_cast<void>(bound(v, tr, {})), std::invalid_argument);
+  EXPECT_THROW(static_cast<void>(bound(v, tr, {}, BoundMethod::kRunning)), std::invalid_argument);
+}
+
+TEST(BoundsUnit, EnclosureBoundsTheTracesOwnFloats) {
+  // The enclosure method bounds whatever floats the trace holds (a trace from
+  // another backend): a wrong A gets a bound that covers its distance to the
+  // exact A; a branch its floats do not take is refused.
+  const auto v = make({kSphere}, {{-3, 0.1F, 0}, {1, 0.01F, 0}});
+  core::Trace tr;
+  core::evaluate(v.input(), {}, &tr);
+  core::Trace wrong = tr;
+  wrong.quads[0].A = 2.0F;
+  const VectorBounds b = bound(v, wrong, {}, BoundMethod::kEnclosure);
+  EXPECT_GE(b.quads[0].A, 0.99);
+  const BoundsCheck c = check(v, wrong, {}, b);
+  EXPECT_GT(c.quads[0][0].observed, 0.99);
+  EXPECT_TRUE(c.quads[0][0].within);
+  core::Trace branch = tr;
+  branch.quads[0].branch = core::Branch::kDiscNegative;
+  EXPECT_THROW(static_cast<void>(bound(v, branch, {}, BoundMethod::kEnclosure)), std::invalid_argument);
 }
 
 }  // namespace

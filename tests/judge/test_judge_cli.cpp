@@ -358,11 +358,14 @@ TEST(Judge, BoundBesideErrorOnHandMadeVectors) {
   {
     const json& x = by_id["sphere-k1"];
     ASSERT_TRUE(x["bound"].is_object()) << x.dump();
-    EXPECT_EQ(x["bound"]["t"].get<double>(), 0.0);
+    // The default (enclosure) bound: the enclosures' half widths, a few
+    // 2^-50 of the values (t = 2, |point| <= 1), above the error 0.
+    EXPECT_GT(x["bound"]["t"].get<double>(), 0.0);
+    EXPECT_LE(x["bound"]["t"].get<double>(), 0x1p-40);
     EXPECT_EQ(x["error"]["t"].get<double>(), 0.0);
     EXPECT_EQ(x["error_to_bound"]["t"].get<double>(), 0.0);
     for (std::size_t c = 0; c < 3; ++c) {
-      EXPECT_EQ(x["bound"]["point"][c].get<double>(), 0.0);
+      EXPECT_LE(x["bound"]["point"][c].get<double>(), 0x1p-40);
       EXPECT_EQ(x["error"]["point"][c].get<double>(), 0.0);
       EXPECT_EQ(x["error_to_bound"]["point"][c].get<double>(), 0.0);
     }
@@ -392,6 +395,25 @@ TEST(Judge, BoundBesideErrorOnHandMadeVectors) {
   }
   const json s = json::parse(read_file(dir.file("j.summary.json")));
   EXPECT_EQ(s["bound_bugs"], 0);
+  EXPECT_EQ(s["bound_method"], "enclosure");
+  // The running analysis: every operation up to the point is exact, so its
+  // bound on t and the point is exactly 0.
+  const std::string j2 = dir.file("j2.jsonl");
+  const Proc p2 = run_qc(dir, "judge --bound-method running --in '" + v + "' --results '" + r + "' --out '" + j2 + "'");
+  ASSERT_EQ(p2.status, 0) << p2.err;
+  for (const auto& x : judgements(j2)) {
+    if (x["id"] != "sphere-k1") continue;
+    EXPECT_EQ(x["bound"]["t"].get<double>(), 0.0);
+    for (std::size_t c = 0; c < 3; ++c) EXPECT_EQ(x["bound"]["point"][c].get<double>(), 0.0);
+    EXPECT_LE(x["error"]["normal"][0].get<double>(), x["bound"]["normal"][0].get<double>());
+  }
+  EXPECT_EQ(json::parse(read_file(dir.file("j2.summary.json")))["bound_method"], "running");
+  // A bad method: one line, exit 2, no output.
+  const std::string j3 = dir.file("j3.jsonl");
+  const Proc p3 = run_qc(dir, "judge --bound-method exact --in '" + v + "' --results '" + r + "' --out '" + j3 + "'");
+  EXPECT_EQ(p3.status, 2);
+  EXPECT_NE(p3.err.find("--bound-method"), std::string::npos) << p3.err;
+  EXPECT_FALSE(std::filesystem::exists(j3));
   for (const auto& c : s["classes"]) {
     if (c["class"] == "flip_disc_sign") {
       EXPECT_EQ(c["at_risk"], 1);

@@ -104,13 +104,31 @@ struct VectorBounds {
   std::string describe() const;  // one line: the decisions at risk, or "no decision at risk"
 };
 
+// How the per-quadric bounds (A .. t1) are obtained (docs/error-analysis.md,
+// "Two methods"). The hit's bounds (point, normal) are a running analysis in both.
+enum class BoundMethod : std::uint8_t {
+  // The exact values enclosed by the certified double filter (fast.hpp);
+  // bound = the farthest point of the enclosure from the trace's float. Needs
+  // no replay, so it applies to the trace's floats whatever made them. The
+  // default: the cheapest, and within a few 2^-50 of the observed error.
+  kEnclosure,
+  // Running error analysis, one step per float operation of the listing with
+  // its exact local error, propagated in absolute value: what the operations
+  // could have accumulated. The replay must reproduce the trace.
+  kRunning,
+};
+const char* method_name(BoundMethod m);
+bool parse_method(const std::string& s, BoundMethod* out);
+
 // The bound for one kernel run. `trace` must come from
 // core::evaluate(v.input(), profile, &trace) with this profile (the bound
 // recomputes the kernel's float operations under the profile and throws
 // std::invalid_argument if they do not reproduce the trace).
-VectorBounds bound(const vectors::Vector& v, const core::Trace& trace, const core::Profile& profile);
+VectorBounds bound(const vectors::Vector& v, const core::Trace& trace, const core::Profile& profile,
+                   BoundMethod method = BoundMethod::kEnclosure);
 // Convenience: runs the core model itself.
-VectorBounds bound(const vectors::Vector& v, const core::Profile& profile = {});
+VectorBounds bound(const vectors::Vector& v, const core::Profile& profile = {},
+                   BoundMethod method = BoundMethod::kEnclosure);
 
 // ---- Verification against exact arithmetic (tests, tightness reports) -----
 

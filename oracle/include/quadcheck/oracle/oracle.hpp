@@ -43,6 +43,8 @@ struct Options {
   // Skip the fast filters: every decision and word by exact arithmetic.
   // For cross-checking the filters; results are identical by construction.
   bool force_exact = false;
+  // How judge() bounds the kernel's rounding error (bounds.hpp).
+  BoundMethod bound_method = BoundMethod::kEnclosure;
 };
 
 // Whether a vector is inside the kernel's defined domain.
