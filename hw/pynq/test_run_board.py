@@ -1,0 +1,605 @@
+"""Tests of run_board.py and compare.py (stdlib unittest; no board, no numpy).
+
+The `pynq` module is replaced by a fake: an overlay whose IP models the HLS
+control protocol (ap_start, ap_done clear-on-read, ap_idle), keeps device
+memory apart from the host view of each buffer (so a missing sync shows), and
+computes its 8 output words from the buffer it reads at start:
+ - by default with a stand-in function of the whole 514-word buffer and
+   num_quads (CRC-based, with NaN payloads), so the expected words follow
+   from the vector file and the layout of the format alone;
+ - in the end-to-end test, by running the host C-simulation test bench
+   (QUADCHECK_TB_LP64) on a one-vector file rebuilt from that buffer, so the
+   board path must agree bit for bit with the test bench on the whole file.
+Expected buffers are built here from the raw JSON (int(s, 16) of the bit
+strings, the encodings the format document gives for the numbers), not with
+qcfiles.
+
+Environment (set by hw/tests/CMakeLists.txt; tests needing them are skipped
+when absent): QUADCHECK (the quadcheck executable), QUADCHECK_TB_LP64.
+"""
+
+import io
+import json
+import os
+import shutil
+import struct
+import subprocess
+import sys
+import tempfile
+import types
+import unittest
+import zlib
+from contextlib import redirect_stderr, redirect_stdout
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import compare  # noqa: E402
+import qcfiles  # noqa: E402
+import run_board  # noqa: E402
+
+WORDS = 514
+
+
+# ---- The fake pynq ------------------------------------------------------------
+
+class FakeBuffer(bytearray):
+    """pynq.allocate's buffer: the host view is the bytearray itself; device
+    memory is separate and only meets it at sync_to_device/sync_from_device."""
+
+    def __init__(self, nbytes, address, board):
+        super().__init__(nbytes)
+        self.device_address = address
+        self.device = bytearray(nbytes)
+        self.board = board
+        self.freed = False
+
+    def sync_to_device(self):
+        self.device[:] = self
+        self.board.log.append(("sync_to_device",))
+
+    def sync_from_device(self):
+        self[:] = self.device
+        self.board.log.append(("sync_from_device",))
+
+    def freebuffer(self):
+        self.freed = True
+
+
+class FakeIP:
+    CTRL, ARR_LO, ARR_HI, NUM_QUADS = 0x00, 0x10, 0x14, 0x1C
+
+    def __init__(self, board, compute, latency=3):
+        self.board = board
+        self.compute = compute
+        self.latency = latency  # control-register reads until done; None: never
+        self.regs = {self.ARR_LO: 0, self.ARR_HI: 0, self.NUM_QUADS: 0}
+        self.busy = False
+        self.done = False
+        self.left = 0
+        self.starts = []  # (num_quads as int32, 514 input words) per start
+        self.violations = []
+        self.pending = None
+
+    def write(self, offset, value):
+        self.board.log.append(("w", offset, value))
+        if not 0 <= value <= 0xFFFFFFFF:
+            self.violations.append("write of %r to 0x%X is not a 32-bit word" % (value, offset))
+        if self.busy:
+            self.violations.append("write to 0x%X while running" % offset)
+            return
+        if offset == self.CTRL:
+            if value & 1:
+                self._start()
+            return
+        if offset not in self.regs:
+            self.violations.append("write to unknown register 0x%X" % offset)
+            return
+        self.regs[offset] = value
+
+    def _start(self):
+        addr = self.regs[self.ARR_LO] | (self.regs[self.ARR_HI] << 32)
+        buf = self.board.by_address.get(addr)
+        if buf is None:
+            self.violations.append("start with arr = 0x%X, not an allocated buffer" % addr)
+            return
+        n = self.regs[self.NUM_QUADS]
+        n = n - (1 << 32) if n & 0x80000000 else n
+        words = list(struct.unpack("<%dI" % WORDS, bytes(buf.device[:4 * WORDS])))
+        self.starts.append((n, words))
+        out = self.compute(words, n)
+        self.pending = (buf, out)
+        self.busy = True
+        self.done = False
+        self.left = self.latency
+
+    def read(self, offset):
+        if offset != self.CTRL:
+            v = self.regs.get(offset, 0)
+            self.board.log.append(("r", offset, v))
+            return v
+        if self.busy and self.left is not None:
+            self.left -= 1
+            if self.left <= 0:
+                buf, out = self.pending
+                buf.device[0:32] = struct.pack("<8I", *out)  # the kernel's final memcpy
+                self.busy = False
+                self.done = True
+        v = (0x1 if self.busy else 0) | (0x2 if self.done else 0) | (0x4 if not self.busy else 0)
+        self.done = False  # clear on read
+        self.board.log.append(("r", offset, v))
+        return v
+
+
+class FakeBoard:
+    """Builds a fake `pynq` module around one IP."""
+
+    def __init__(self, compute, latency=3, ip_name="dma_master_test_0"):
+        self.log = []
+        self.by_address = {}
+        self.buffers = []
+        self.overlays = []
+        self.ip = FakeIP(self, compute, latency)
+        board = self
+
+        class Overlay:
+            def __init__(self, path):
+                board.overlays.append(path)
+                setattr(self, ip_name, board.ip)
+                self.ip_dict = {ip_name: {}}
+
+        def allocate(shape, dtype="u4", **kw):
+            assert dtype in ("u4", "uint32"), dtype
+            n = shape[0] if isinstance(shape, tuple) else shape
+            addr = 0x1F000000 + 0x10000 * len(board.buffers)  # a 32-bit PS address
+            b = FakeBuffer(4 * n, addr, board)
+            board.buffers.append(b)
+            board.by_address[addr] = b
+            return b
+
+        self.module = types.ModuleType("pynq")
+        self.module.Overlay = Overlay
+        self.module.allocate = allocate
+
+    def __enter__(self):
+        self._saved = sys.modules.get("pynq")
+        sys.modules["pynq"] = self.module
+        return self
+
+    def __exit__(self, *exc):
+        if self._saved is None:
+            sys.modules.pop("pynq", None)
+        else:
+            sys.modules["pynq"] = self._saved
+        return False
+
+
+def stand_in(words, n):
+    """The fake IP's outputs: a function of every input word and num_quads,
+    with a signalling NaN payload in word 3 and -0 in word 5 on odd CRCs."""
+    c = zlib.crc32(struct.pack("<%dI" % WORDS, *words) + struct.pack("<i", n))
+    out = [(c * (k + 1) + k) & 0xFFFFFFFF for k in range(8)]
+    out[3] = 0x7F800001 | (c & 0x3FFFFE)
+    if c & 1:
+        out[5] = 0x80000000
+    return out
+
+
+# ---- Vector files written here ----------------------------------------------------
+
+def hexs(u):
+    return "0x%08X" % u
+
+
+def sphere():
+    return [1, 0, 0, 0, 1, 0, 0, 1, 0, -1]
+
+
+# (line text, expected num_quads, expected 514-word buffer or None when not run)
+def handwritten_vectors():
+    rows = []
+
+    def add(obj, n, buffer):
+        rows.append((json.dumps(obj), n, buffer))
+
+    def buf(out_init, ray, quads):
+        w = [0] * WORDS
+        w[0:8] = out_init
+        w[8:14] = ray
+        for q, c in enumerate(quads):
+            w[14 + 10 * q:24 + 10 * q] = c
+        return w
+
+    one = 0x3F800000
+    sph = [one, 0, 0, 0, one, 0, 0, one, 0, 0xBF800000]
+    # numbers, rounded per docs/vector-format.md: 0.1 is 0x3DCCCCCD,
+    # 16777217 is 0x4B800000, -0.0 is 0x80000000, integer -0 is +0, 1e-46 is +0
+    add({"id": "numbers", "num_quads": 1, "ray": [0, 0, -5, 0, 0, 1], "quads": [sphere()],
+         "out_init": [0.1, 16777217, -0.0, 0, 1e-46, -1e-46, 1, 2]},
+        1, buf([0x3DCCCCCD, 0x4B800000, 0x80000000, 0, 0, 0x80000000, one, 0x40000000],
+               [0, 0, 0xC0A00000, 0, 0, one], [sph]))
+    nan_ray = [0x7FC12345, 0x7F800001, 0xC0A00000, 0x00000001, 0x807FFFFF, one]
+    add({"id": "nan-payloads", "num_quads": 1, "ray": [hexs(u) for u in nan_ray],
+         "quads": [[hexs(u) for u in sph]]}, 1, buf([0] * 8, nan_ray, [sph]))
+    add({"id": "zero", "num_quads": 0, "ray": [1, 2, 3, 4, 5, 6], "quads": [],
+         "out_init": ["0x7FC00001"] * 8},
+        0, buf([0x7FC00001] * 8, [one, 0x40000000, 0x40400000, 0x40800000, 0x40A00000, 0x40C00000], []))
+    add({"id": "negative", "num_quads": -3, "ray": [0] * 6, "quads": []}, -3, buf([0] * 8, [0] * 6, []))
+    fifty = [[hexs((q << 8) | k | 0x3F000000) for k in range(10)] for q in range(50)]
+    add({"id": "fifty", "num_quads": 50, "ray": [0, 0, -5, 0, 0, 1], "quads": fifty},
+        50, buf([0] * 8, [0, 0, 0xC0A00000, 0, 0, one], [[int(x, 16) for x in c] for c in fifty]))
+    add({"id": "fifty-one", "num_quads": 51, "ray": [0] * 6, "quads": [sphere()] * 51,
+         "out_init": [1, 2, 3, 4, 5, 6, 7, 8]}, 51, None)
+    return rows
+
+
+def write_vectors(path, rows, header=True, crlf_line=2):
+    with open(path, "w", newline="") as f:
+        if header:
+            f.write('{"quadcheck":{"kind":"vectors","generator":"test","seed":42,"params":{}}}\n')
+        f.write("\n")  # a blank line: counted, skipped
+        for k, (text, _, _) in enumerate(rows):
+            f.write(text + ("\r\n" if k == crlf_line else "\n"))
+
+
+def read_json_lines(path):
+    with open(path) as f:
+        return [json.loads(line) for line in f if line.strip()]
+
+
+def float_of(u):
+    return struct.unpack("<f", struct.pack("<I", u))[0]
+
+
+class Quiet:
+    """Captures stdout and stderr of a main()."""
+
+    def __enter__(self):
+        self.out, self.err = io.StringIO(), io.StringIO()
+        self._o, self._e = redirect_stdout(self.out), redirect_stderr(self.err)
+        self._o.__enter__()
+        self._e.__enter__()
+        return self
+
+    def __exit__(self, *exc):
+        self._e.__exit__(*exc)
+        self._o.__exit__(*exc)
+        return False
+
+
+class Base(unittest.TestCase):
+    def setUp(self):
+        self.dir = tempfile.mkdtemp(prefix="qc_run_board_")
+
+    def tearDown(self):
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+    def path(self, name):
+        return os.path.join(self.dir, name)
+
+    def no_temp_files(self):
+        left = [n for n in os.listdir(self.dir) if ".tmp." in n]
+        self.assertEqual(left, [], "temporary files left behind")
+
+
+# ---- run_board ------------------------------------------------------------------
+
+class RunBoardTest(Base):
+    def run_main(self, board, vin, rout, *extra):
+        with board, Quiet() as q:
+            rc = run_board.main(["--overlay", "x.bit", "--in", vin, "--out", rout] + list(extra))
+        return rc, q
+
+    def test_layout_registers_and_result_file(self):
+        rows = handwritten_vectors()
+        vin, rout = self.path("v.jsonl"), self.path("r.jsonl")
+        write_vectors(vin, rows)
+        board = FakeBoard(stand_in)
+        rc, q = self.run_main(board, vin, rout)
+        self.assertEqual(rc, 0, q.err.getvalue())
+        self.assertEqual(board.ip.violations, [])
+        self.assertEqual(board.overlays, ["x.bit"])
+        self.assertIn("run_board: 6/6 vectors", q.err.getvalue())  # progress on stderr
+        self.assertEqual(q.out.getvalue(), "")
+
+        # The IP was started once per vector it can run (not for 51 quadrics),
+        # with the buffer laid out as the format and Figure 4 say.
+        ran = [r for r in rows if r[2] is not None]
+        self.assertEqual(len(board.ip.starts), len(ran))
+        for (n, words), (_, n_exp, buf_exp) in zip(board.ip.starts, ran):
+            self.assertEqual(n, n_exp)
+            self.assertEqual([hexs(u) for u in words], [hexs(u) for u in buf_exp])
+
+        # The register protocol, per start: idle checked, buffer synced to the
+        # device, arr (low, high) = the buffer's device address, num_quads as
+        # a 32-bit two's complement word, then ap_start; polled until done,
+        # then synced back.
+        addr = board.buffers[0].device_address
+        self.assertEqual(len(board.buffers), 1)
+        self.assertTrue(board.buffers[0].freed)
+        log = board.log
+        starts = [i for i, e in enumerate(log) if e[:2] == ("w", 0x00)]
+        self.assertEqual(len(starts), len(ran))
+        prev_end = 0
+        for s, (_, n_exp, _) in zip(starts, ran):
+            seg = log[prev_end:s + 1]
+            self.assertEqual(seg[0], ("r", 0x00, 0x4), "idle read before the start")
+            self.assertEqual(seg[1], ("sync_to_device",))
+            self.assertEqual(seg[2:], [("w", 0x10, addr & 0xFFFFFFFF), ("w", 0x14, addr >> 32),
+                                       ("w", 0x1C, n_exp & 0xFFFFFFFF), ("w", 0x00, 0x1)])
+            # after the start: control reads until one shows ap_done, then the sync back
+            end = log.index(("sync_from_device",), s)
+            polls = log[s + 1:end]
+            self.assertTrue(all(e[:2] == ("r", 0x00) for e in polls), polls)
+            self.assertTrue(polls[-1][2] & 0x2 and not any(e[2] & 0x6 for e in polls[:-1]))
+            prev_end = end + 1
+        self.assertEqual(log[prev_end:], [])
+
+        # The result file: a results header, one line per vector in order,
+        # the stand-in's words (and out_init, not run, for 51 quadrics), the
+        # core's status rule, backend "board", no profile, and decoded fields
+        # that follow from the words.
+        lines = read_json_lines(rout)
+        head = lines[0]["quadcheck"]
+        self.assertEqual(head["kind"], "results")
+        self.assertEqual(head["seed"], 42)
+        self.assertEqual(head["params"]["backend"], "board")
+        self.assertEqual(head["params"]["registers"], {"ctrl": 0, "arr_lo": 16, "arr_hi": 20, "num_quads": 28})
+        recs = lines[1:]
+        self.assertEqual([r["id"] for r in recs], [json.loads(t)["id"] for t, _, _ in rows])
+        for rec, (text, n, buf_exp) in zip(recs, rows):
+            exp = stand_in(buf_exp, n) if buf_exp is not None else [1, 2, 3, 4, 5, 6, 7, 8]
+            if buf_exp is None:
+                exp = [struct.unpack("<I", struct.pack("<f", x))[0] for x in exp]
+            self.assertEqual(rec["words"], [hexs(u) for u in exp], rec["id"])
+            self.assertEqual(rec["status"], "num_quads_above_50" if n > 50 else
+                             "num_quads_negative" if n < 0 else "ok")
+            self.assertEqual((rec["backend"], rec["profile"]), ("board", ""))
+            self.assertEqual(rec["hit"], exp[0] != 0xBF800000)
+            t = float_of(exp[0])
+            if t == t and abs(t) != float("inf"):  # the decimal reads back to the same float
+                self.assertEqual(struct.unpack("<I", struct.pack("<f", rec["t"]))[0], exp[0])
+            # a signalling NaN with payload stays in words, "nan" in the decoded form
+            if buf_exp is not None:
+                self.assertEqual(rec["point"][2], "nan")
+        self.no_temp_files()
+
+        # Readable by the comparison; equal to itself, different from a copy
+        # with one bit changed.
+        with Quiet():
+            self.assertEqual(compare.main([rout, rout]), 0)
+
+    def test_result_file_is_accepted_by_quadcheck_judge(self):
+        qc = os.environ.get("QUADCHECK")
+        if not qc:
+            self.skipTest("QUADCHECK not set")
+        rows = handwritten_vectors()
+        vin, rout = self.path("v.jsonl"), self.path("r.jsonl")
+        write_vectors(vin, rows)
+        rc, q = self.run_main(FakeBoard(stand_in), vin, rout)
+        self.assertEqual(rc, 0, q.err.getvalue())
+        p = subprocess.run([qc, "judge", "--in", vin, "--results", rout, "--out", self.path("j.jsonl"),
+                            "--threads", "1"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        self.assertEqual(p.returncode, 0, p.stderr.decode())
+        self.assertEqual(len(read_json_lines(self.path("j.jsonl"))), len(rows) + 1)
+
+    def test_timeout_is_a_board_error_and_leaves_no_file(self):
+        vin, rout = self.path("v.jsonl"), self.path("r.jsonl")
+        write_vectors(vin, handwritten_vectors())
+        rc, q = self.run_main(FakeBoard(stand_in, latency=None), vin, rout, "--timeout", "0.05")
+        self.assertEqual(rc, 1)
+        self.assertIn("did not finish within 0.05 s", q.err.getvalue())
+        self.assertFalse(os.path.exists(rout))
+        self.no_temp_files()
+
+    def test_not_idle_is_a_board_error(self):
+        board = FakeBoard(stand_in)
+        board.ip.busy = True
+        board.ip.left = None
+        buf = board.module.allocate((WORDS,))
+        k = run_board.DmaMasterTest(board.ip, buf)
+        with self.assertRaises(run_board.BoardError):
+            k.run([0] * WORDS, 1)
+
+    def test_missing_ip(self):
+        vin, rout = self.path("v.jsonl"), self.path("r.jsonl")
+        write_vectors(vin, handwritten_vectors())
+        rc, q = self.run_main(FakeBoard(stand_in, ip_name="other_ip"), vin, rout)
+        self.assertEqual(rc, 1)
+        self.assertIn("no IP named dma_master_test_0", q.err.getvalue())
+        self.assertFalse(os.path.exists(rout))
+
+    def test_register_offsets_can_be_overridden(self):
+        board = FakeBoard(stand_in)
+        buf = board.module.allocate((WORDS,))
+        k = run_board.DmaMasterTest(board.ip, buf, regs={"arr_hi": None})
+        k.run([0] * WORDS, 2)
+        self.assertNotIn(0x14, [e[1] for e in board.log if e[0] == "w"])
+
+    def test_bad_input(self):
+        good = handwritten_vectors()[0][0]
+        cases = [
+            ("empty", "", 1, "no vectors in file (it is empty)"),
+            ("header-only", '{"quadcheck":{"kind":"vectors"}}\n', 1, "no vectors in file"),
+            ("results", '{"quadcheck":{"kind":"results"}}\n' + good + "\n", 1,
+             'this is a file of "results", expected "vectors"'),
+            ("syntax", good + "\n{\"id\":\"b\",,}\n", 2, "malformed JSON"),
+            ("truncated", good + "\n{\"id\":\"b\"", 2, "truncated last line (no newline at end of file)"),
+            ("ray5", '{"id":"a","num_quads":0,"ray":[0,0,0,0,0],"quads":[]}\n', 1, '"ray" has 5 values, needs 6'),
+            ("bits", '{"id":"a","num_quads":0,"ray":["0x3F80000",0,0,0,0,0],"quads":[]}\n', 1,
+             '"ray"[0]: bad float string "0x3F80000": need "0x" and exactly 8 hex digits'),
+            ("range", '{"id":"a","num_quads":1,"ray":[0,0,0,0,0,0],"quads":[[1,2,3,1e39,5,6,7,8,9,0]]}\n', 1,
+             '"quads"[0][3]: number 1e39 is beyond the float range'),
+            ("count", '{"id":"a","num_quads":2,"ray":[0,0,0,0,0,0],"quads":[[1,2,3,4,5,6,7,8,9,0]]}\n', 1,
+             'num_quads is 2 but "quads" has 1 entry'),
+            ("float-count", '{"id":"a","num_quads":2.0,"ray":[0,0,0,0,0,0],"quads":[]}\n', 1,
+             '"num_quads" must be an integer in the int32 range, got 2.0'),
+            ("unknown", '{"id":"a","num_quads":0,"ray":[0,0,0,0,0,0],"quads":[],"out_int":[]}\n', 1,
+             'unknown key "out_int"'),
+            ("duplicate", good + "\n\n" + good + "\n", 3, 'duplicate id "numbers" (first on line 1)'),
+            ("header-late", good + '\n{"quadcheck":{"kind":"vectors"}}\n', 2,
+             'a provenance header ("quadcheck") is allowed only on line 1'),
+            ("nan-literal", '{"id":"a","num_quads":0,"ray":[NaN,0,0,0,0,0],"quads":[]}\n', 1, "malformed JSON"),
+        ]
+        for name, text, line, message in cases:
+            with self.subTest(name):
+                vin, rout = self.path(name + ".jsonl"), self.path(name + ".out.jsonl")
+                with open(vin, "w", newline="") as f:
+                    f.write(text)
+                board = FakeBoard(stand_in)
+                rc, q = self.run_main(board, vin, rout)
+                self.assertEqual(rc, 2)
+                err = q.err.getvalue()
+                self.assertEqual(err.count("\n"), 1, err)
+                self.assertTrue(err.startswith("%s:%d: %s" % (vin, line, message)), err)
+                self.assertFalse(os.path.exists(rout))
+                self.assertEqual(board.overlays, [], "the overlay is not loaded for bad input")
+        with Quiet() as q:
+            self.assertEqual(run_board.main(["--in", "x"]), 2)
+        self.no_temp_files()
+
+    def test_numbers_round_to_nearest_binary32(self):
+        # docs/vector-format.md: each encoding below is stated there or is the
+        # boundary it describes (2^128 - 2^103 is the first number that
+        # rounds to infinity; one less rounds to the largest finite float).
+        cases = [("0.1", False, 0x3DCCCCCD), ("16777217", True, 0x4B800000), ("-0", True, 0),
+                 ("-0.0", False, 0x80000000), ("1e-46", False, 0), ("-1e-46", False, 0x80000000),
+                 ("1.4e-45", False, 1), ("1", True, 0x3F800000), ("-1", True, 0xBF800000),
+                 ("340282356779733661637539395458142568447", True, 0x7F7FFFFF),
+                 ("340282356779733661637539395458142568448", True, None), ("1e39", False, None),
+                 ("-3.5e38", False, None)]
+        for text, integer, bits in cases:
+            with self.subTest(text):
+                self.assertEqual(qcfiles.decimal_to_bits(text, integer), bits)
+
+
+# ---- End to end with the host test bench --------------------------------------
+
+def tb_compute(tb, workdir):
+    """A fake IP that runs the host test bench on the buffer it was given."""
+    count = [0]
+
+    def compute(words, n):
+        count[0] += 1
+        nq = max(n, 0)
+        vec = {"id": "x", "num_quads": n, "ray": [hexs(u) for u in words[8:14]],
+               "quads": [[hexs(u) for u in words[14 + 10 * q:24 + 10 * q]] for q in range(nq)],
+               "out_init": [hexs(u) for u in words[0:8]]}
+        vin = os.path.join(workdir, "one.jsonl")
+        rout = os.path.join(workdir, "one.out.jsonl")
+        with open(vin, "w") as f:
+            f.write(json.dumps(vec) + "\n")
+        subprocess.run([tb, vin, rout], check=True, stdout=subprocess.DEVNULL)
+        return [int(x, 16) for x in read_json_lines(rout)[1]["words"]]
+
+    return compute, count
+
+
+class EndToEndTest(Base):
+    def test_board_path_equals_the_test_bench_bit_for_bit(self):
+        tb, qc = os.environ.get("QUADCHECK_TB_LP64"), os.environ.get("QUADCHECK")
+        if not tb or not qc:
+            self.skipTest("QUADCHECK_TB_LP64 and QUADCHECK not set")
+        gen = self.path("gen.jsonl")
+        subprocess.run([qc, "gen", "--out", gen, "--family", "mixed", "--rays", "specials", "--count", "40",
+                        "--quads-per-vector", "3", "--seed", "5"], check=True,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        vin = self.path("v.jsonl")
+        with open(gen) as f:
+            gen_lines = f.read().splitlines()
+        write_vectors(vin, handwritten_vectors() + [(t, None, None) for t in gen_lines[1:]], header=False)
+        work = self.path("ip")
+        os.mkdir(work)
+        compute, count = tb_compute(tb, work)
+        board_out, tb_out = self.path("board.jsonl"), self.path("tb.jsonl")
+        with FakeBoard(compute), Quiet() as q:
+            rc = run_board.main(["--overlay", "x.bit", "--in", vin, "--out", board_out])
+        self.assertEqual(rc, 0, q.err.getvalue())
+        self.assertEqual(count[0], len(gen_lines) - 1 + 5)  # every vector but the 51-quadric one
+        subprocess.run([tb, vin, tb_out], check=True, stdout=subprocess.DEVNULL)
+        with Quiet() as q:
+            self.assertEqual(compare.main(["--same-text", board_out, tb_out]), 0, q.out.getvalue())
+        # The comparison has teeth: one bit of one word changed is found.
+        with open(board_out) as f:
+            lines = f.read().splitlines()
+        rec = json.loads(lines[1])
+        rec["words"][6] = hexs(int(rec["words"][6], 16) ^ 0x80000000)
+        lines[1] = json.dumps(rec)
+        with open(self.path("flip.jsonl"), "w") as f:
+            f.write("\n".join(lines) + "\n")
+        with Quiet() as q:
+            self.assertEqual(compare.main([self.path("flip.jsonl"), tb_out]), 1)
+        self.assertIn("word 6 (normal.z)", q.out.getvalue())
+
+
+# ---- compare.py -------------------------------------------------------------------
+
+class CompareTest(Base):
+    def write(self, name, recs, header=True):
+        p = self.path(name)
+        with open(p, "w") as f:
+            if header:
+                f.write('{"quadcheck":{"kind":"results","generator":"t","seed":0,"params":{}}}\n')
+            for r in recs:
+                f.write(json.dumps(r) + "\n")
+        return p
+
+    def rec(self, id, words, status="ok", backend="x"):
+        return {"id": id, "words": [hexs(u) for u in words], "status": status, "backend": backend,
+                "profile": "", "hit": True, "t": 1}
+
+    def run_compare(self, *args):
+        with Quiet() as q:
+            rc = compare.main(list(args))
+        return rc, q.out.getvalue(), q.err.getvalue()
+
+    def test_equal_and_each_kind_of_difference(self):
+        base = [0x40800000, 0, 0, 0xBF800000, 0, 0, 0xBF7F910F, 0]
+        a = self.write("a.jsonl", [self.rec("p", base), self.rec("q", base)])
+        b = self.write("b.jsonl", [self.rec("p", base, backend="other"), self.rec("q", base)])
+        self.assertEqual(self.run_compare(a, b)[0], 0)  # backend names may differ
+        for name, recs, needle in [
+            ("zero", [self.rec("p", base[:1] + [0x80000000] + base[2:]), self.rec("q", base)],
+             '"p": word 1 (point.x): 0x00000000 vs 0x80000000'),
+            ("nan", [self.rec("p", base), self.rec("q", base[:7] + [0x7FC00001])], '"q": word 7'),
+            ("status", [self.rec("p", base, status="num_quads_negative"), self.rec("q", base)],
+             '"p": status ok vs num_quads_negative'),
+            ("order", [self.rec("q", base), self.rec("p", base)], "ids differ"),
+            ("short", [self.rec("p", base)], "record count"),
+        ]:
+            with self.subTest(name):
+                c = self.write(name + ".jsonl", recs)
+                rc, out, _ = self.run_compare(a, c)
+                self.assertEqual(rc, 1)
+                self.assertIn(needle, out)
+
+    def test_same_text_checks_the_decoded_fields(self):
+        base = [0x3F800000] * 8
+        a = self.write("a.jsonl", [self.rec("p", base)])
+        r = self.rec("p", base)
+        r["t"] = 1.0
+        b = self.write("b.jsonl", [r])
+        self.assertEqual(self.run_compare(a, b)[0], 0)
+        rc, out, _ = self.run_compare("--same-text", a, b)
+        self.assertEqual(rc, 1)
+        self.assertIn("decoded fields differ", out)
+
+    def test_bad_input(self):
+        base = [0] * 8
+        good = self.write("good.jsonl", [self.rec("p", base)])
+        bad_words = dict(self.rec("p", base))
+        bad_words["words"] = [0] * 8
+        for name, path in [("missing", self.path("nope.jsonl")),
+                           ("number-words", self.write("n.jsonl", [bad_words])),
+                           ("vectors", self.path("v.jsonl"))]:
+            if name == "vectors":
+                with open(path, "w") as f:
+                    f.write('{"quadcheck":{"kind":"vectors"}}\n{"id":"a"}\n')
+            with self.subTest(name):
+                rc, out, err = self.run_compare(good, path)
+                self.assertEqual(rc, 2)
+                self.assertRegex(err, r"^%s:\d+: .+\n$" % path.replace(".", r"\."))
+        self.assertEqual(self.run_compare(good)[0], 2)
+
+
+if __name__ == "__main__":
+    unittest.main()
