@@ -12,7 +12,9 @@
 //   BM_Judge          oracle::judge of the core's result (analyze + traced model + metrics + sentence)
 //   BM_*Exact         the same with Options::force_exact (every decision and word exact)
 //   BM_Bound          oracle::bound(v, trace, profile) from the core's trace (precomputed):
-//                     the rigorous error bound alone (docs/error-analysis.md, "Cost")
+//                     the rigorous error bound alone, the default (enclosure) method
+//                     (docs/error-analysis.md, "Cost")
+//   BM_BoundRunning   the same with BoundMethod::kRunning (running error analysis)
 //   BM_BoundTraced    core::evaluate with trace + oracle::bound: what the judge adds per vector
 // Counters: ns/test = time per ray-quadric test (quadrics the kernel loops over);
 // x_core = that time over BM_Core's on the same set (measured once, beside);
@@ -97,7 +99,7 @@ const Set& get_set(std::int64_t which) {
   return s;
 }
 
-enum class Job { kCore, kReferenceA, kAnalyze, kJudge, kBound, kBoundTraced };
+enum class Job { kCore, kReferenceA, kAnalyze, kJudge, kBound, kBoundRunning, kBoundTraced };
 
 void run(benchmark::State& state, Job job, bool force_exact) {
   const Set& s = get_set(state.range(0));
@@ -134,6 +136,11 @@ void run(benchmark::State& state, Job job, bool force_exact) {
           benchmark::DoNotOptimize(b.t);
           break;
         }
+        case Job::kBoundRunning: {
+          const qo::VectorBounds b = qo::bound(v, s.traces[i], opt.profile, qo::BoundMethod::kRunning);
+          benchmark::DoNotOptimize(b.t);
+          break;
+        }
         case Job::kBoundTraced: {
           qc::Trace tr;
           const qc::Output o = qc::evaluate(v.input(), opt.profile, &tr);
@@ -161,6 +168,7 @@ void BM_ReferenceA(benchmark::State& st) { run(st, Job::kReferenceA, false); }
 void BM_Analyze(benchmark::State& st) { run(st, Job::kAnalyze, false); }
 void BM_Judge(benchmark::State& st) { run(st, Job::kJudge, false); }
 void BM_Bound(benchmark::State& st) { run(st, Job::kBound, false); }
+void BM_BoundRunning(benchmark::State& st) { run(st, Job::kBoundRunning, false); }
 void BM_BoundTraced(benchmark::State& st) { run(st, Job::kBoundTraced, false); }
 void BM_ReferenceAExact(benchmark::State& st) { run(st, Job::kReferenceA, true); }
 void BM_AnalyzeExact(benchmark::State& st) { run(st, Job::kAnalyze, true); }
@@ -171,6 +179,7 @@ BENCHMARK(BM_ReferenceA)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Analyze)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Judge)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Bound)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BoundRunning)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BoundTraced)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReferenceAExact)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_AnalyzeExact)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);

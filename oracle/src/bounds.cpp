@@ -1,6 +1,11 @@
 // quadcheck oracle: rigorous per-vector bounds on the kernel's rounding error
 // (bounds.hpp; derivation in docs/error-analysis.md).
 //
+// Method kEnclosure (quad_enclosure, hit_enclosure, below): the certified
+// filter's outward-rounded enclosures of the exact values (fast.hpp) against
+// the trace's floats; bound = the farthest point of the enclosure, rounded up
+// with up(). Method kRunning (Ops, quad_running, AOps):
+//
 // Running error analysis. Every float operation of the listing is replayed
 // under the profile's arithmetic (core::Arith, so flushing and overflow are
 // the kernel's) on pairs Fv{v, e}: v the kernel's float, e >= |v - x| with x

@@ -6,22 +6,25 @@
 // quadric A, B, C, disc, sqrt(disc), t0, t1; for the hit t, the point and the
 // normal) an absolute bound on the distance between the kernel's float and
 // the exact value of reference (a), the exact-arithmetic kernel
-// (docs/oracle.md): |kernel - exact| <= bound. Method: running error analysis
-// (Higham), one step per float operation of the listing, with the exact local
-// rounding error of each operation; the bound's own double arithmetic is
-// rounded to nearest and made safe by one factor (1 + 2^-40) and an
-// underflow floor where a bound is stored or used, so the bound is never too
-// small (docs/error-analysis.md). The fast inverse square
-// root enters through its Newton step's running error plus a Lipschitz bound
-// on how far the estimate (a bit trick on the float |n|^2) can move between
-// the kernel's |n|^2 and the float nearest the exact one.
+// (docs/oracle.md): |kernel - exact| <= bound. Two methods (BoundMethod):
+// the default encloses the exact values in outward-rounded double intervals
+// (the certified filter's own enclosures) and bounds the distance from the
+// trace's floats to them; the other is a running error analysis (Higham),
+// one step per float operation of the listing with its exact local error.
+// Either way the bound's own rounding is made safe, so the bound is never
+// too small (docs/error-analysis.md). The fast inverse square root: (a)
+// applies the bit trick to the float nearest the exact |n|^2, whose estimate
+// is confined by monotonicity; its approximation error is common to the
+// kernel and (a).
 //
 // Where a bound straddles one of the kernel's thresholds, the decision is "at
 // risk": rounding may have flipped it. A decision reported NOT at risk is
 // certainly the exact kernel's (docs/error-analysis.md, "Decisions").
 //
 // Plain types only: no Boost in this header. Cheap (double arithmetic, no
-// allocation beyond the result vectors). Thread-safe, no shared state.
+// allocation beyond the result vectors; the enclosure method costs less than
+// the certified reference path, bench/bench_oracle.cpp BM_Bound). Thread-safe,
+// no shared state.
 //
 //   core::Trace tr;
 //   core::evaluate(v.input(), profile, &tr);
@@ -120,10 +123,12 @@ enum class BoundMethod : std::uint8_t {
 const char* method_name(BoundMethod m);
 bool parse_method(const std::string& s, BoundMethod* out);
 
-// The bound for one kernel run. `trace` must come from
-// core::evaluate(v.input(), profile, &trace) with this profile (the bound
-// recomputes the kernel's float operations under the profile and throws
-// std::invalid_argument if they do not reproduce the trace).
+// The bound for one kernel run. `trace` should come from
+// core::evaluate(v.input(), profile, &trace) with this profile. kEnclosure
+// bounds the trace's own floats and throws std::invalid_argument only when
+// its branches are not the ones its floats take under the profile (or the
+// hit is not a candidate); kRunning recomputes the kernel's float operations
+// under the profile and throws if they do not reproduce the trace.
 VectorBounds bound(const vectors::Vector& v, const core::Trace& trace, const core::Profile& profile,
                    BoundMethod method = BoundMethod::kEnclosure);
 // Convenience: runs the core model itself.
