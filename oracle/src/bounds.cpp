@@ -325,10 +325,13 @@ struct QuadOut {
 }
 
 // One quadric's seven kernel floats with their (fixed) bounds.
+// Every field is set by quad_enclosure / quad_running (no zero fill: this
+// is the per-quadric hot path); a step the kernel did not reach has the
+// trace's float and an infinite bound, and decide() does not read it.
 struct QuadVals {
   Fv A, B, C, disc, ds, t0, t1;
-  bool roots_enclosed = false;  // kEnclosure: t0x, t1x enclose the exact roots
-  detail::Iv t0x{0, 0}, t1x{0, 0};
+  bool roots_enclosed;  // kEnclosure: t0x, t1x enclose the exact roots
+  detail::Iv t0x, t1x;
 };
 
 // The tests of the listing on the kernel's floats (under the profile's
@@ -396,22 +399,26 @@ inline double dist(float k, const detail::Iv& x) {
 // values (fast.hpp: stage 1 for A, B, C, disc; stage 2 for the roots).
 QuadVals quad_enclosure(const float* q, const core::Ray& ray, const core::QuadTrace& tr) {
   const detail::FastCoeffs fc = detail::fast_coeffs(q, ray);
-  QuadVals qv{};
+  QuadVals qv;
   qv.A = {tr.A, dist_around(tr.A, fc.A, fc.eA)};
   qv.B = {tr.B, dist_around(tr.B, fc.B, fc.eB)};
   qv.C = {tr.C, dist_around(tr.C, fc.C, fc.eC)};
-  if (tr.branch == core::Branch::kAZero) return qv;
+  qv.ds = {tr.ds, kInf}, qv.t0 = {tr.t0, kInf}, qv.t1 = {tr.t1, kInf};
+  qv.roots_enclosed = false;
+  qv.t0x = qv.t1x = {0, 0};
+  if (tr.branch == core::Branch::kAZero) {
+    qv.disc = {tr.disc, kInf};
+    return qv;
+  }
   qv.disc = {tr.disc, dist_around(tr.disc, fc.D, fc.eD)};
   if (tr.branch == core::Branch::kDiscNegative) return qv;
   detail::RootEnclosure re;
   if (detail::enclose_roots(fc, &re)) {
-    qv.ds = {tr.ds, dist(tr.ds, re.ds)};
-    qv.t0 = {tr.t0, dist(tr.t0, re.t0)};
-    qv.t1 = {tr.t1, dist(tr.t1, re.t1)};
+    qv.ds.e = dist(tr.ds, re.ds);
+    qv.t0.e = dist(tr.t0, re.t0);
+    qv.t1.e = dist(tr.t1, re.t1);
     qv.roots_enclosed = true;
     qv.t0x = re.t0, qv.t1x = re.t1;
-  } else {
-    qv.ds = {tr.ds, kInf}, qv.t0 = {tr.t0, kInf}, qv.t1 = {tr.t1, kInf};
   }
   return qv;
 }
@@ -429,8 +436,11 @@ QuadVals quad_running(const float* q, const core::Ray& ray, const core::QuadTrac
   // Stored, tested and used from here on: the safe (fixed) bounds.
   Aq.e = O::fixv(Aq), Bq.e = O::fixv(Bq), Cq.e = O::fixv(Cq);
   if (!same_float(Aq.v, tr.A) || !same_float(Bq.v, tr.B) || !same_float(Cq.v, tr.C)) mismatch("A, B, C");
-  QuadVals qv{};
+  QuadVals qv;
   qv.A = Aq, qv.B = Bq, qv.C = Cq;
+  qv.disc = {tr.disc, kInf}, qv.ds = {tr.ds, kInf}, qv.t0 = {tr.t0, kInf}, qv.t1 = {tr.t1, kInf};
+  qv.roots_enclosed = false;
+  qv.t0x = qv.t1x = {0, 0};
   if (A::eq(Aq.v, 0.0F)) return qv;
   Fv disc = O::sub(O::mul(Bq, Bq), mul3(four, Aq, Cq));
   disc.e = O::fixv(disc);
