@@ -8,7 +8,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(QUADCHECK_BUILD_TESTS "Build unit and property tests" ON)
 option(QUADCHECK_BUILD_BENCH "Build Google Benchmark programs" ON)
-option(QUADCHECK_BUILD_FUZZ "Build libFuzzer targets (clang only)" OFF)
+option(QUADCHECK_BUILD_FUZZ "Link libFuzzer into the fuzz targets (clang only; otherwise they link a corpus replay driver)" OFF)
 option(QUADCHECK_WERROR "Treat warnings as errors" OFF)
 
 include(cmake/QuadcheckHelpers.cmake)
@@ -18,6 +18,12 @@ find_package(CLI11 2.1 REQUIRED)
 find_package(glm REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 
+# Before every add_subdirectory: a directory's tests (hw/tests, fuzz) are
+# written out only where testing is already enabled.
+if(QUADCHECK_BUILD_TESTS)
+  enable_testing()
+endif()
+
 add_subdirectory(core)
 add_subdirectory(vectors)
 add_subdirectory(oracle)
@@ -26,10 +32,10 @@ add_subdirectory(reports)
 add_subdirectory(cli)
 
 if(QUADCHECK_BUILD_TESTS)
-  enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
   add_subdirectory(proptests)
+  add_subdirectory(fuzz)  # fuzz targets: built always, their corpora replay as tests
 endif()
 if(QUADCHECK_BUILD_BENCH)
   find_package(benchmark REQUIRED)

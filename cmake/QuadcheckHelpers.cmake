@@ -21,3 +21,78 @@ function(quadcheck_add_test)
     PROPERTIES LABELS "${T_LABELS}"
     DISCOVERY_TIMEOUT 60)
 endfunction()
+
+# ---- Fuzz targets (fuzz/, docs/fuzzing.md) ---------------------------------
+# QUADCHECK_BUILD_FUZZ=ON means "link libFuzzer": when the compiler supports
+# -fsanitize=fuzzer (clang), every target is instrumented for coverage
+# (-fsanitize=fuzzer-no-link, so the libraries the fuzzers call give feedback
+# too) and the fuzz targets link libFuzzer's main. Otherwise (g++, or the
+# option OFF) the fuzz targets link fuzz/replay_main.cpp, which runs each file
+# given on the command line once: the targets are built in every build so
+# they never rot, and their seed corpora replay as tests.
+# (The listing in hw/kernel adds -fno-sanitize=all after these flags, which
+# also removes the coverage instrumentation there.)
+set(QUADCHECK_LIBFUZZER OFF)
+if(QUADCHECK_BUILD_FUZZ)
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_FLAGS -fsanitize=fuzzer)
+  set(CMAKE_REQUIRED_LINK_OPTIONS -fsanitize=fuzzer)
+  check_cxx_source_compiles([=[
+#include <cstddef>
+#include <cstdint>
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t*, std::size_t) { return 0; }
+]=] QUADCHECK_HAVE_LIBFUZZER)
+  unset(CMAKE_REQUIRED_FLAGS)
+  unset(CMAKE_REQUIRED_LINK_OPTIONS)
+  if(QUADCHECK_HAVE_LIBFUZZER)
+    set(QUADCHECK_LIBFUZZER ON)
+    add_compile_options(-fsanitize=fuzzer-no-link)
+  else()
+    message(WARNING "QUADCHECK_BUILD_FUZZ: ${CMAKE_CXX_COMPILER_ID} cannot link -fsanitize=fuzzer; "
+                    "the fuzz targets link the replay driver (fuzz/replay_main.cpp) instead")
+  endif()
+endif()
+
+# quadcheck_add_fuzzer(<name> <source> [LIBS ...] [CORPUS <dir>])
+# Builds the executable fuzz_<name> from <source> (which defines
+# LLVMFuzzerTestOneInput) with libFuzzer or the replay driver (above), and
+# registers the ctest test fuzz_replay_<name> (labels `fuzz` and `unit`),
+# which runs every file of the seed corpus once. CORPUS defaults to
+# corpus/<name> beside the source; it must exist and hold at least one file.
+# Every fuzzer is also a dependency of the target `quadcheck_fuzzers`.
+function(quadcheck_add_fuzzer name source)
+  cmake_parse_arguments(F "" "CORPUS" "LIBS" ${ARGN})
+  if(F_UNPARSED_ARGUMENTS)
+    message(FATAL_ERROR "quadcheck_add_fuzzer(${name}): unexpected arguments ${F_UNPARSED_ARGUMENTS}")
+  endif()
+  if(NOT F_CORPUS)
+    set(F_CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  endif()
+  get_filename_component(F_CORPUS "${F_CORPUS}" ABSOLUTE BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+  if(NOT IS_DIRECTORY "${F_CORPUS}")
+    message(FATAL_ERROR "quadcheck_add_fuzzer(${name}): no seed corpus at ${F_CORPUS}")
+  endif()
+  set(exe fuzz_${name})
+  add_executable(${exe} ${source})
+  target_link_libraries(${exe} PRIVATE ${F_LIBS} quadcheck_warnings)
+  if(QUADCHECK_LIBFUZZER)
+    target_compile_options(${exe} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${exe} PRIVATE -fsanitize=fuzzer)
+    target_compile_definitions(${exe} PRIVATE QUADCHECK_LIBFUZZER=1)
+    # -runs=0: run the corpus once and stop; crashes land in the build tree.
+    set(replay_args -runs=0 -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/${exe}- ${F_CORPUS})
+  else()
+    if(NOT TARGET quadcheck_fuzz_replay)  # compiled once, linked into every fuzzer
+      add_library(quadcheck_fuzz_replay OBJECT ${PROJECT_SOURCE_DIR}/fuzz/replay_main.cpp)
+      target_link_libraries(quadcheck_fuzz_replay PRIVATE quadcheck_warnings)
+    endif()
+    target_link_libraries(${exe} PRIVATE quadcheck_fuzz_replay)
+    set(replay_args ${F_CORPUS})
+  endif()
+  add_test(NAME fuzz_replay_${name} COMMAND ${exe} ${replay_args})
+  set_tests_properties(fuzz_replay_${name} PROPERTIES LABELS "fuzz;unit" TIMEOUT 300)
+  if(NOT TARGET quadcheck_fuzzers)
+    add_custom_target(quadcheck_fuzzers)
+  endif()
+  add_dependencies(quadcheck_fuzzers ${exe})
+endfunction()

@@ -15,10 +15,6 @@ add_subdirectory(tb)     # the C simulation test bench, host builds
 
 # Tests of the flow (label hw): the host test bench against `quadcheck eval`,
 # its bad-input behaviour, and the PYNQ driver against a fake overlay.
-# The top level calls enable_testing() only after add_subdirectory(hw), and
-# a directory's tests are written out only where testing is enabled, so hw/
-# enables it for itself.
 if(QUADCHECK_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()

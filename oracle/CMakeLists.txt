@@ -2,6 +2,7 @@
 # Boost.Multiprecision (mpz_int over GMP); MPFR for 256-bit approximations.
 # Public headers expose plain types only; Boost, GMP and MPFR stay PRIVATE.
 file(GLOB QUADCHECK_ORACLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(FILTER QUADCHECK_ORACLE_SOURCES EXCLUDE REGEX "/invsqrt_check\\.cpp$")
 add_library(quadcheck_oracle STATIC ${QUADCHECK_ORACLE_SOURCES})
 add_library(quadcheck::oracle ALIAS quadcheck_oracle)
 target_include_directories(quadcheck_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -11,4 +12,15 @@ find_library(QUADCHECK_MPFR_LIB mpfr REQUIRED)
 find_library(QUADCHECK_GMP_LIB gmp REQUIRED)
 target_include_directories(quadcheck_oracle SYSTEM PRIVATE ${QUADCHECK_MPFR_INCLUDE})
 target_link_libraries(quadcheck_oracle PUBLIC quadcheck::core quadcheck::vectors
+                      PRIVATE Boost::headers ${QUADCHECK_MPFR_LIB} ${QUADCHECK_GMP_LIB} quadcheck_warnings)
+
+# quadcheck::oracle_invsqrt - the exhaustive inverse-sqrt check
+# (invsqrt_check.hpp), a library of its own: only `quadcheck invsqrt` and its
+# tests need it, and clang 14 crashes in its front end on this file (a
+# segmentation fault parsing `SweepResult res;`), which would otherwise keep
+# every clang build (the fuzz and clang presets) from linking the oracle.
+add_library(quadcheck_oracle_invsqrt STATIC ${CMAKE_CURRENT_SOURCE_DIR}/src/invsqrt_check.cpp)
+add_library(quadcheck::oracle_invsqrt ALIAS quadcheck_oracle_invsqrt)
+target_include_directories(quadcheck_oracle_invsqrt SYSTEM PRIVATE ${QUADCHECK_MPFR_INCLUDE})
+target_link_libraries(quadcheck_oracle_invsqrt PUBLIC quadcheck_oracle
                       PRIVATE Boost::headers ${QUADCHECK_MPFR_LIB} ${QUADCHECK_GMP_LIB} quadcheck_warnings)

@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
-  clang-14 libclang-rt-14-dev llvm-14        # clang preset, libFuzzer, sanitizers
+  clang-14 libclang-rt-14-dev llvm-14        # fuzz preset: libFuzzer, sanitizers
   libgtest-dev libgmock-dev                  # unit tests (GoogleTest)
   libbenchmark-dev                           # bench/ (Google Benchmark)
   librapidcheck-dev                          # proptests/ (RapidCheck)

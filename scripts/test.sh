@@ -12,7 +12,15 @@ cmake --build --preset release -j "$jobs"
 # never crash, and the core has no undefined behaviour of its own.
 cmake --preset asan-ubsan >/dev/null
 cmake --build --preset asan-ubsan -j "$jobs"
+# Fuzz smoke: the fuzz preset (clang 14, libFuzzer, ASan + UBSan) and ~15 s
+# per target through the nightly script (docs/fuzzing.md); a finding fails
+# the run. The seed corpora also replay in both builds above (label fuzz).
+fuzz_status=0
+echo "== fuzz smoke: scripts/fuzz.sh, ${QUADCHECK_FUZZ_SMOKE_SECONDS:-15} s per target =="
+QUADCHECK_FUZZ_SECONDS="${QUADCHECK_FUZZ_SMOKE_SECONDS:-15}" QUADCHECK_FUZZ_JOBS="$jobs" \
+  QUADCHECK_FUZZ_OUT=out/fuzz-smoke bash scripts/fuzz.sh || fuzz_status=1
 status=0
+if [ "$fuzz_status" -ne 0 ]; then status=1; fi
 echo "== ctest: release (all labels) =="
 ctest --preset release -j "$jobs" || status=1
 echo "== ctest: asan-ubsan (label unit) =="

@@ -1,0 +1,156 @@
+// fuzz/fuzz_oracle_judge.cpp - the oracle's judgement and the rigorous bounds
+// on adversarial vectors.
+//
+// Feeds: a byte choosing the core profile (the five presets and variants of
+// their options, fuzz_input.hpp pick_profile), then one vector from the
+// shared builder (raw bit patterns or structured degenerate cases), at most
+// 4 quadrics so that the exact checks stay fast.
+//
+// Asserts (abort on failure), with the core model's own words as the result:
+//  * oracle::judge never gives UNEXPLAINED (class, rounding or geometry), the
+//    judge's model run agrees with ours (backend_matches_model), and the
+//    judge reports no bound bug;
+//  * oracle::bound(v, trace, profile) does not throw (its replay reproduces
+//    the trace) and is defined exactly when the vector is in the domain;
+//  * oracle::check: every bound holds (all_within(), decided exactly);
+//  * every kFlip* rounding class occurs only where bound() flagged that
+//    decision at risk, on the flipped quadric (kFlipNearest: nearest or cap
+//    at risk; kFlipCap: cap at risk) - the mapping of
+//    tests/bounds/soundness_test.cpp.
+#include <cstddef>
+#include <cstdint>
+#include <exception>
+#include <string>
+
+#include "fuzz_input.hpp"
+#include "quadcheck/core/kernel.hpp"
+#include "quadcheck/oracle/bounds.hpp"
+#include "quadcheck/oracle/oracle.hpp"
+
+namespace {
+
+namespace qf = quadcheck::fuzz;
+namespace core = quadcheck::core;
+namespace oracle = quadcheck::oracle;
+using oracle::Class;
+
+constexpr const char* kTarget = "fuzz_oracle_judge";
+constexpr std::size_t kMaxQuads = 4;
+
+#ifdef QUADCHECK_LIBFUZZER
+// Extra feedback: the class, the rounding and geometry components, and the
+// set of decisions at risk. A new combination is kept in the corpus.
+__attribute__((section("__libfuzzer_extra_counters"))) std::uint8_t g_extra[256];
+void note(std::size_t k) { g_extra[k % sizeof g_extra] = 1; }
+#else
+void note(std::size_t) {}
+#endif
+
+bool is_flip(Class c) {
+  return c == Class::kFlipAZero || c == Class::kFlipDiscSign || c == Class::kFlipEpsT1 ||
+         c == Class::kFlipEpsT0 || c == Class::kFlipNearest || c == Class::kFlipCap;
+}
+
+// Was the flipped decision of the judgement flagged at risk by the bound?
+bool flagged(const oracle::Judgement& j, const oracle::VectorBounds& b) {
+  const auto q = j.flip_quad;
+  const bool have = q >= 0 && static_cast<std::size_t>(q) < b.quads.size();
+  const oracle::QuadBounds* qb = have ? &b.quads[static_cast<std::size_t>(q)] : nullptr;
+  switch (j.rounding) {
+    case Class::kFlipAZero: return qb && qb->at_risk_a_zero;
+    case Class::kFlipDiscSign: return qb && qb->at_risk_disc_sign;
+    case Class::kFlipEpsT1: return qb && qb->at_risk_t1_eps;
+    case Class::kFlipEpsT0: return qb && qb->at_risk_t0_eps;
+    case Class::kFlipNearest: return b.at_risk_nearest || b.at_risk_cap;
+    case Class::kFlipCap: return b.at_risk_cap;
+    default: return true;
+  }
+}
+
+std::string context(const quadcheck::vectors::Vector& v, const core::Profile& p) {
+  return "\n  profile " + core::profile_name(p) + "\n  vector " + qf::describe(v);
+}
+
+std::string field_failures(const oracle::BoundsCheck& c) {
+  std::string s;
+  char line[160];
+  for (std::size_t x = 0; x < c.quads.size(); ++x)
+    for (std::size_t f = 0; f < oracle::kQuadFields; ++f) {
+      const auto& fc = c.quads[x][f];
+      if (fc.defined && !fc.within) {
+        std::snprintf(line, sizeof line, "\n  quad %zu %s: bound %.17g < observed %.17g", x,
+                      oracle::field_name(static_cast<oracle::Field>(f)), fc.bound, fc.observed);
+        s += line;
+      }
+    }
+  auto hit = [&](const char* name, const oracle::FieldCheck& fc) {
+    if (fc.defined && !fc.within) {
+      std::snprintf(line, sizeof line, "\n  %s: bound %.17g < observed %.17g", name, fc.bound, fc.observed);
+      s += line;
+    }
+  };
+  hit("t", c.t);
+  for (std::size_t k = 0; k < 3; ++k) hit("point", c.point[k]), hit("normal", c.normal[k]);
+  return s;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  qf::Bytes in(data, size);
+  const core::Profile prof = qf::pick_profile(in);
+  const quadcheck::vectors::Vector v = qf::build_vector(in, kMaxQuads);
+
+  core::Trace tr;
+  const core::Output out = core::evaluate(v.input(), prof, &tr);
+  quadcheck::vectors::Result res;
+  res.id = v.id;
+  res.words = out.words;
+  res.status = out.status;
+  res.backend = "core";
+  res.profile = core::profile_name(prof);
+  oracle::Options opt;
+  opt.profile = prof;
+
+  oracle::Judgement j;
+  oracle::VectorBounds b;
+  try {
+    j = oracle::judge(v, res, opt);
+    b = oracle::bound(v, tr, prof);
+  } catch (const std::exception& e) {
+    qf::fail(kTarget, std::string("exception: ") + e.what() + context(v, prof));
+  }
+
+  if (j.cls == Class::kUnexplained || j.rounding == Class::kUnexplained || j.geometry == Class::kUnexplained)
+    qf::fail(kTarget, std::string("UNEXPLAINED: class ") + oracle::class_name(j.cls) + ", rounding " +
+                          oracle::class_name(j.rounding) + ", geometry " + oracle::class_name(j.geometry) +
+                          "; " + j.explanation + context(v, prof));
+  if (!j.backend_matches_model)
+    qf::fail(kTarget, "the judge's model run differs from core::evaluate" + context(v, prof));
+  if (j.bound_bug) qf::fail(kTarget, j.bound_bug_reason + context(v, prof));
+
+  const bool in_domain = j.domain == oracle::Domain::kOk;
+  if (b.defined != in_domain)
+    qf::fail(kTarget, std::string("bound defined = ") + (b.defined ? "true" : "false") + " but domain is " +
+                          oracle::domain_name(j.domain) + context(v, prof));
+  note(static_cast<std::size_t>(j.cls));
+  note(32 + static_cast<std::size_t>(j.rounding));
+  note(64 + static_cast<std::size_t>(j.geometry));
+  if (!b.defined) return 0;
+
+  oracle::BoundsCheck c;
+  try {
+    c = oracle::check(v, tr, prof, b);
+  } catch (const std::exception& e) {
+    qf::fail(kTarget, std::string("oracle::check threw: ") + e.what() + context(v, prof));
+  }
+  if (!c.all_within()) qf::fail(kTarget, "BOUND VIOLATED" + field_failures(c) + context(v, prof));
+  if (is_flip(j.rounding) && !flagged(j, b))
+    qf::fail(kTarget, std::string("FLIP NOT FLAGGED: ") + oracle::class_name(j.rounding) + " at quadric " +
+                          std::to_string(j.flip_quad) + " -- " + b.describe() + context(v, prof));
+
+  std::size_t risk = 0;
+  for (const auto& r : b.at_risk) risk |= std::size_t{1} << static_cast<unsigned>(r.decision);
+  note(96 + risk);
+  return 0;
+}
