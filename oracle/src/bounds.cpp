@@ -135,7 +135,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // free (see the header: each is >= the exact result times (1 - 2^-53); fix()
 // makes a chain of them an upper bound). min() as a < b ? a : b (minsd).
 constexpr double kTiny = 0x1p-1074;
-inline double dmin(double a, double b) { return a < b ? a : b; }
+using detail::dmin;
 inline double uadd(double a, double b) { return a + b; }
 inline double umul(double a, double b) { return a * b + dmin(dmin(a, b), kTiny); }
 inline double udiv(double a, double b) { return a / b + dmin(a, kTiny); }  // b > 0, a lower bound of the divisor
@@ -524,8 +524,10 @@ VectorBounds run(const vectors::Vector& v, const core::Trace& tr, const core::Pr
   vb.defined = true;
   vb.quads.reserve(n);
   vb.index = tr.index;
-  std::array<Fv, core::layout::kMaxQuads> cand{};
-  std::array<char, core::layout::kMaxQuads> has{};
+  // Entries 0 .. n-1 are set by the loop below and only those are read (no
+  // zero fill of 50 entries per vector).
+  std::array<Fv, core::layout::kMaxQuads> cand;
+  std::array<char, core::layout::kMaxQuads> has;
   bool win_enclosed = false;
   detail::Iv win_x{0, 0};
   for (std::size_t x = 0; x < n; ++x) {

@@ -68,22 +68,31 @@ inline Iv iv_scale(const Iv& a, double k) {
   if (k > 0) return {next_down(a.lo * k), next_up(a.hi * k)};
   return {next_down(a.hi * k), next_up(a.lo * k)};
 }
+// min and max as single instructions (minsd/maxsd; std::fmin and std::fmax
+// are library calls). Right only without NaN: the interval products and
+// quotients below guard their operands, so every value compared is a finite
+// product (or +-inf from overflow), never 0 * inf.
+inline double dmin(double a, double b) { return b < a ? b : a; }
+inline double dmax(double a, double b) { return a < b ? b : a; }
+inline constexpr Iv kIvWhole{-INFINITY, INFINITY};
+
 inline Iv iv_mul(const Iv& a, const Iv& b) {
   if (iv_is_zero(a) || iv_is_zero(b)) return {0.0, 0.0};
+  if (!iv_finite(a) || !iv_finite(b)) return kIvWhole;
   const double p1 = a.lo * b.lo, p2 = a.lo * b.hi, p3 = a.hi * b.lo, p4 = a.hi * b.hi;
-  return {next_down(std::fmin(std::fmin(p1, p2), std::fmin(p3, p4))),
-          next_up(std::fmax(std::fmax(p1, p2), std::fmax(p3, p4)))};
+  return {next_down(dmin(dmin(p1, p2), dmin(p3, p4))), next_up(dmax(dmax(p1, p2), dmax(p3, p4)))};
 }
 inline Iv iv_sqr(const Iv& a) {
+  if (!iv_finite(a)) return {0.0, INFINITY};
   const double l = a.lo * a.lo, h = a.hi * a.hi;
-  if (iv_contains_zero(a)) return {0.0, next_up(std::fmax(l, h))};
-  return {next_down(std::fmin(l, h)), next_up(std::fmax(l, h))};
+  if (iv_contains_zero(a)) return {0.0, next_up(dmax(l, h))};
+  return {next_down(dmin(l, h)), next_up(dmax(l, h))};
 }
 // b must not contain zero.
 inline Iv iv_div(const Iv& a, const Iv& b) {
+  if (!iv_finite(a) || !iv_finite(b)) return kIvWhole;
   const double p1 = a.lo / b.lo, p2 = a.lo / b.hi, p3 = a.hi / b.lo, p4 = a.hi / b.hi;
-  return {next_down(std::fmin(std::fmin(p1, p2), std::fmin(p3, p4))),
-          next_up(std::fmax(std::fmax(p1, p2), std::fmax(p3, p4)))};
+  return {next_down(dmin(dmin(p1, p2), dmin(p3, p4))), next_up(dmax(dmax(p1, p2), dmax(p3, p4)))};
 }
 inline Iv iv_sqrt(const Iv& a) {  // a.lo >= 0
   return {std::fmax(0.0, next_down(std::sqrt(a.lo))), next_up(std::sqrt(a.hi))};
