@@ -30,6 +30,7 @@ void register_all(CLI::App& app) {
   register_judge(app);
   register_campaign(app);
   register_invsqrt(app);
+  register_bounds(app);
 }
 
 }  // namespace quadcheck::cli

@@ -27,5 +27,6 @@ void register_eval(CLI::App& app);
 void register_judge(CLI::App& app);
 void register_campaign(CLI::App& app);
 void register_invsqrt(CLI::App& app);
+void register_bounds(CLI::App& app);
 
 }  // namespace quadcheck::cli
