@@ -521,6 +521,9 @@ VectorBounds run(const vectors::Vector& v, const core::Trace& tr, const core::Pr
   const std::size_t n = static_cast<std::size_t>(v.num_quads);
   if (tr.evaluated != v.num_quads) mismatch("quadric count");
   const double eps = epsilon(prof);
+  // The winner must be one of the evaluated quadrics (cand and has below
+  // are read at the index).
+  if (tr.index < -1 || tr.index >= static_cast<std::int32_t>(n)) mismatch("winner");
   vb.defined = true;
   vb.quads.reserve(n);
   vb.index = tr.index;

@@ -201,8 +201,11 @@ inline Iv iv_around(double x, double e) {
 
 // sqrt(disc), t0 = (-B - sqrt disc)/(2A) and t1 = (-B + sqrt disc)/(2A) of
 // the exact A, B, C, from stage 1's bounds, when the exact A != 0 and the
-// exact disc >= 0; the disc enclosure is cut at 0, so with a negative exact
-// disc they enclose the continuation sqrt(max(0, disc)). q = -B - sign(B) sqrt(D)
+// exact disc >= 0. The disc enclosure is cut at 0; where the exact disc is
+// negative the results are finite but enclose nothing meaningful (the
+// callers: analyze only calls this for a certainly positive disc; a bound
+// then has disc_sign at risk and check() leaves the roots undefined).
+// q = -B - sign(B) sqrt(D)
 // has no cancellation, and the roots are q/(2A) and 2C/q (their product is
 // C/A): these identities hold for the exact values whatever the true sign of
 // B, so the enclosures are valid; when q's enclosure contains 0 (B and disc

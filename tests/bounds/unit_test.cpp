@@ -513,6 +513,14 @@ TEST(BoundsUnit, EnclosureBoundsTheTracesOwnFloats) {
   core::Trace branch = tr;
   branch.quads[0].branch = core::Branch::kDiscNegative;
   EXPECT_THROW(static_cast<void>(bound(v, branch, {}, BoundMethod::kEnclosure)), std::invalid_argument);
+  // A winner that is not one of the evaluated quadrics (review finding: it
+  // was read from unset entries).
+  for (const std::int32_t index : {1, 49, -2}) {
+    core::Trace winner = tr;
+    winner.index = index;
+    for (const BoundMethod m : {BoundMethod::kEnclosure, BoundMethod::kRunning})
+      EXPECT_THROW(static_cast<void>(bound(v, winner, {}, m)), std::invalid_argument) << index;
+  }
 }
 
 }  // namespace
