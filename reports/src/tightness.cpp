@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
@@ -46,6 +47,37 @@ void TightnessReport::add_vector(const std::string& fam, bool at_risk) {
   Family& f = family(fam);
   ++f.vectors;
   if (at_risk) ++f.at_risk;
+}
+
+void TightnessReport::merge(const TightnessReport& other) {
+  if (other.fields_ != fields_) throw std::invalid_argument("TightnessReport::merge: different fields");
+  for (const std::string& name : other.order_) {
+    const Family& from = other.families_.at(name);
+    Family& to = family(name);
+    to.vectors += from.vectors, to.at_risk += from.at_risk;
+    for (std::size_t k = 0; k < fields_.size(); ++k) {
+      TightnessCell& c = to.cells[k];
+      const TightnessCell& o = from.cells[k];
+      c.ratios.insert(c.ratios.end(), o.ratios.begin(), o.ratios.end());
+      c.checked += o.checked, c.exact += o.exact, c.unbounded += o.unbounded, c.violated += o.violated;
+    }
+  }
+}
+
+const TightnessCell* TightnessReport::cell(const std::string& fam, std::size_t field) const {
+  const auto it = families_.find(fam);
+  if (it == families_.end() || field >= fields_.size()) return nullptr;
+  return &it->second.cells[field];
+}
+
+std::uint64_t TightnessReport::vectors(const std::string& fam) const {
+  const auto it = families_.find(fam);
+  return it == families_.end() ? 0 : it->second.vectors;
+}
+
+std::uint64_t TightnessReport::at_risk(const std::string& fam) const {
+  const auto it = families_.find(fam);
+  return it == families_.end() ? 0 : it->second.at_risk;
 }
 
 std::uint64_t TightnessReport::violations() const {

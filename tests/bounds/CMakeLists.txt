@@ -4,4 +4,4 @@ quadcheck_add_test(NAME test_bounds_unit SOURCES unit_test.cpp
 # Generated vectors: soundness, flips only where at risk, tightness table.
 # 100k vectors (~tens of seconds); QUADCHECK_SCALE multiplies the count.
 quadcheck_add_test(NAME test_bounds_soundness SOURCES soundness_test.cpp
-                   LIBS quadcheck::oracle LABELS property)
+                   LIBS quadcheck::oracle quadcheck::reports LABELS property)

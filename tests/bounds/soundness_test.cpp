@@ -29,6 +29,7 @@
 #include "families.hpp"
 #include "quadcheck/oracle/bounds.hpp"
 #include "quadcheck/oracle/oracle.hpp"
+#include "quadcheck/reports/tightness.hpp"
 
 namespace quadcheck::bounds_test {
 namespace {
@@ -40,42 +41,17 @@ using oracle::Decision;
 constexpr int kFields = 10;
 const char* kFieldNames[kFields] = {"A", "B", "C", "disc", "ds", "t0", "t1", "t", "point", "normal"};
 
-struct Cell {
-  std::vector<double> ratios;  // bound / observed, observed > 0, bound finite
-  std::uint64_t zero_observed = 0, unbounded = 0, checked = 0;
-};
+std::vector<std::string> field_names() { return {kFieldNames, kFieldNames + kFields}; }
 
-struct Stats {
-  std::mutex m;
-  Cell cells[kFamilyCount][kFields];
-  std::uint64_t vectors[kFamilyCount]{}, flagged[kFamilyCount]{}, flips[kFamilyCount]{};
-};
-
-constexpr std::size_t kMaxRatios = 60000;  // per cell, enough for a 99th percentile
-
+// Per worker: the tightness tally (reports/tightness.hpp, as `quadcheck
+// bounds` uses it) and the flip counts.
 struct Local {
-  std::vector<double> ratios[kFamilyCount][kFields];
-  std::uint64_t zero[kFamilyCount][kFields]{}, unb[kFamilyCount][kFields]{}, chk[kFamilyCount][kFields]{};
-  std::uint64_t vectors[kFamilyCount]{}, flagged[kFamilyCount]{}, flips[kFamilyCount]{};
+  reports::TightnessReport tally{field_names()};
+  std::uint64_t flips[kFamilyCount]{};
   void add(int fam, int field, const oracle::FieldCheck& f) {
-    if (!f.defined) return;
-    ++chk[fam][field];
-    if (!(f.bound < INFINITY)) {
-      ++unb[fam][field];
-    } else if (f.observed == 0) {
-      ++zero[fam][field];
-    } else if (ratios[fam][field].size() < kMaxRatios) {
-      ratios[fam][field].push_back(f.bound / f.observed);
-    }
+    if (f.defined) tally.add(family_name(static_cast<Family>(fam)), static_cast<std::size_t>(field), f.bound, f.observed, f.within);
   }
 };
-
-double quantile(std::vector<double>& v, double q) {
-  if (v.empty()) return NAN;
-  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
 
 void dump(const vectors::Vector& v, const core::Profile& p, const char* what) {
   std::fprintf(stderr, "%s [%s, profile %s]: ray", what, v.id.c_str(), core::profile_name(p).c_str());
@@ -118,7 +94,9 @@ void soundness(oracle::BoundMethod method, double base) {
   const auto total = static_cast<std::uint64_t>(base * scale);
   std::printf("method %s\n", oracle::method_name(method));
   constexpr int kThreads = 2;
-  Stats st;
+  std::mutex merge;
+  reports::TightnessReport tally{field_names()};
+  std::uint64_t flips_per_family[kFamilyCount]{};
   std::atomic<std::uint64_t> violations{0}, unflagged{0}, flips_total{0}, mismatch_throws{0};
   std::array<std::atomic<std::uint64_t>, 6> flips_by{};
   std::mutex print;
@@ -143,8 +121,7 @@ void soundness(oracle::BoundMethod method, double base) {
         continue;
       }
       if (!b.defined) continue;
-      ++loc.vectors[fi];
-      if (b.any_at_risk()) ++loc.flagged[fi];
+      loc.tally.add_vector(family_name(fam), b.any_at_risk());
       const oracle::BoundsCheck c = oracle::check(v, tr, prof, b);
       if (!c.all_within() && violations.fetch_add(1) < 10) {
         std::lock_guard<std::mutex> lk(print);
@@ -183,15 +160,9 @@ void soundness(oracle::BoundMethod method, double base) {
         }
       }
     }
-    std::lock_guard<std::mutex> lk(st.m);
-    for (int f = 0; f < kFamilyCount; ++f) {
-      st.vectors[f] += loc.vectors[f], st.flagged[f] += loc.flagged[f], st.flips[f] += loc.flips[f];
-      for (int k = 0; k < kFields; ++k) {
-        Cell& cell = st.cells[f][k];
-        cell.zero_observed += loc.zero[f][k], cell.unbounded += loc.unb[f][k], cell.checked += loc.chk[f][k];
-        cell.ratios.insert(cell.ratios.end(), loc.ratios[f][k].begin(), loc.ratios[f][k].end());
-      }
-    }
+    std::lock_guard<std::mutex> lk(merge);
+    tally.merge(loc.tally);
+    for (int f = 0; f < kFamilyCount; ++f) flips_per_family[f] += loc.flips[f];
   };
   std::vector<std::thread> th;
   for (int t = 0; t < kThreads; ++t) th.emplace_back(work, t);
@@ -206,33 +177,33 @@ void soundness(oracle::BoundMethod method, double base) {
               static_cast<unsigned long long>(flips_by[2].load()), static_cast<unsigned long long>(flips_by[3].load()),
               static_cast<unsigned long long>(flips_by[4].load()), static_cast<unsigned long long>(flips_by[5].load()),
               static_cast<unsigned long long>(unflagged.load()));
-  std::printf("\nbound / observed error (median, p99) per family and field; n = samples with observed > 0;\n"
-              "'exact' = fields where the kernel's value was exact (observed 0), 'inf' = no finite bound\n\n");
-  std::printf("%-15s %-7s %10s %10s %9s %8s %7s\n", "family", "field", "median", "p99", "n", "exact", "inf");
+  std::printf("\nbound / observed error per family and field (reports/tightness.hpp, as `quadcheck bounds`\n"
+              "prints it); n = samples with observed > 0, exact = observed 0, inf = no finite bound\n\n%s",
+              tally.table().c_str());
   for (int f = 0; f < kFamilyCount; ++f) {
+    const auto fam = static_cast<Family>(f);
+    if (!well_conditioned(fam)) continue;
     for (int k = 0; k < kFields; ++k) {
-      Cell& c = st.cells[f][k];
-      if (c.checked == 0) continue;
-      const double med = quantile(c.ratios, 0.5), p99 = quantile(c.ratios, 0.99);
-      std::printf("%-15s %-7s %10.4g %10.4g %9zu %8llu %7llu\n", family_name(static_cast<Family>(f)), kFieldNames[k],
-                  med, p99, c.ratios.size(), static_cast<unsigned long long>(c.zero_observed),
-                  static_cast<unsigned long long>(c.unbounded));
-      if (well_conditioned(static_cast<Family>(f)) && c.ratios.size() > 100) {
-        EXPECT_LT(med, 10.0) << family_name(static_cast<Family>(f)) << " " << kFieldNames[k];
-        // The enclosure's half width is a few 2^-50 of the terms' magnitudes,
-        // the typical error a fraction of 2^-24 of them.
-        if (method == oracle::BoundMethod::kEnclosure) {
-          EXPECT_LT(med, 1.0 + 1e-6) << family_name(static_cast<Family>(f)) << " " << kFieldNames[k];
-        }
+      const reports::TightnessCell* c = tally.cell(family_name(fam), static_cast<std::size_t>(k));
+      if (!c || c->ratios.size() <= 100) continue;
+      const double med = reports::quantile(c->ratios, 0.5);
+      EXPECT_LT(med, 10.0) << family_name(fam) << " " << kFieldNames[k];
+      // The enclosure's half width is a few 2^-50 of the terms' magnitudes,
+      // the typical error a fraction of 2^-24 of them.
+      if (method == oracle::BoundMethod::kEnclosure) {
+        EXPECT_LT(med, 1.0 + 1e-6) << family_name(fam) << " " << kFieldNames[k];
       }
     }
   }
   std::printf("\n%-15s %9s %12s %8s\n", "family", "vectors", "any at risk", "flips");
-  for (int f = 0; f < kFamilyCount; ++f)
-    std::printf("%-15s %9llu %11.2f%% %8llu\n", family_name(static_cast<Family>(f)),
-                static_cast<unsigned long long>(st.vectors[f]),
-                100.0 * static_cast<double>(st.flagged[f]) / static_cast<double>(std::max<std::uint64_t>(1, st.vectors[f])),
-                static_cast<unsigned long long>(st.flips[f]));
+  for (int f = 0; f < kFamilyCount; ++f) {
+    const std::string name = family_name(static_cast<Family>(f));
+    const double n = static_cast<double>(tally.vectors(name));
+    std::printf("%-15s %9.0f %11.2f%% %8llu\n", name.c_str(), n,
+                100.0 * static_cast<double>(tally.at_risk(name)) / std::max(1.0, n),
+                static_cast<unsigned long long>(flips_per_family[f]));
+  }
+  EXPECT_EQ(tally.violations(), violations.load());
   EXPECT_EQ(mismatch_throws.load(), 0u);
   EXPECT_EQ(violations.load(), 0u);
   EXPECT_EQ(unflagged.load(), 0u);

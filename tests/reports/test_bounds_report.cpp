@@ -13,6 +13,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -49,6 +50,22 @@ TEST(Tightness, TalliesRatiosExactUnboundedAndViolations) {
   EXPECT_EQ(x["max"], 3.0);
   EXPECT_EQ(f["fields"]["y"]["violated"], 1);
   EXPECT_NE(r.table().find("f "), std::string::npos);
+  EXPECT_EQ(r.vectors("f"), 2u);
+  EXPECT_EQ(r.at_risk("f"), 1u);
+  EXPECT_EQ(r.vectors("g"), 0u);
+  ASSERT_NE(r.cell("f", 0), nullptr);
+  EXPECT_EQ(r.cell("f", 0)->ratios.size(), 2u);
+  EXPECT_EQ(r.cell("g", 0), nullptr);
+  // Merging two tallies adds them up.
+  TightnessReport other({"x", "y"});
+  other.add_vector("f", true);
+  other.add("f", 0, 4.0, 1.0, true);
+  r.merge(other);
+  EXPECT_EQ(r.vectors("f"), 3u);
+  EXPECT_EQ(r.at_risk("f"), 2u);
+  EXPECT_EQ(r.cell("f", 0)->ratios.size(), 3u);
+  EXPECT_EQ(quantile(r.cell("f", 0)->ratios, 1.0), 4.0);
+  EXPECT_THROW(r.merge(TightnessReport({"x"})), std::invalid_argument);
 }
 
 TEST(Tightness, QuantileByNearestRank) {

@@ -32,7 +32,16 @@ class TightnessReport {
   void add(const std::string& family, std::size_t field, double bound, double observed, bool within);
   void add_vector(const std::string& family, bool at_risk);
 
+  // Adds another tally of the same fields (e.g. one per worker thread).
+  void merge(const TightnessReport& other);
+
   std::uint64_t violations() const;
+  // The cell of a family and field; nullptr when the family has none.
+  const TightnessCell* cell(const std::string& family, std::size_t field) const;
+  const std::vector<std::string>& families() const { return order_; }
+  // Vectors added for a family, and those with a decision at risk (0 when unknown).
+  std::uint64_t vectors(const std::string& family) const;
+  std::uint64_t at_risk(const std::string& family) const;
   // A fixed-width table: one row per family and field with samples.
   std::string table() const;
   // The same with per-family vector counts, as a JSON object's text.
