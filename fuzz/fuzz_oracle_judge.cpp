@@ -46,26 +46,6 @@ void note(std::size_t k) { g_extra[k % sizeof g_extra] = 1; }
 void note(std::size_t) {}
 #endif
 
-bool is_flip(Class c) {
-  return c == Class::kFlipAZero || c == Class::kFlipDiscSign || c == Class::kFlipEpsT1 ||
-         c == Class::kFlipEpsT0 || c == Class::kFlipNearest || c == Class::kFlipCap;
-}
-
-// Was the flipped decision of the judgement flagged at risk by the bound?
-bool flagged(const oracle::Judgement& j, const oracle::VectorBounds& b) {
-  const auto q = j.flip_quad;
-  const bool have = q >= 0 && static_cast<std::size_t>(q) < b.quads.size();
-  const oracle::QuadBounds* qb = have ? &b.quads[static_cast<std::size_t>(q)] : nullptr;
-  switch (j.rounding) {
-    case Class::kFlipAZero: return qb && qb->at_risk_a_zero;
-    case Class::kFlipDiscSign: return qb && qb->at_risk_disc_sign;
-    case Class::kFlipEpsT1: return qb && qb->at_risk_t1_eps;
-    case Class::kFlipEpsT0: return qb && qb->at_risk_t0_eps;
-    case Class::kFlipNearest: return b.at_risk_nearest || b.at_risk_cap;
-    case Class::kFlipCap: return b.at_risk_cap;
-    default: return true;
-  }
-}
 
 std::string context(const quadcheck::vectors::Vector& v, const core::Profile& p) {
   return "\n  profile " + core::profile_name(p) + "\n  vector " + qf::describe(v);
@@ -145,7 +125,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     qf::fail(kTarget, std::string("oracle::check threw: ") + e.what() + context(v, prof));
   }
   if (!c.all_within()) qf::fail(kTarget, "BOUND VIOLATED" + field_failures(c) + context(v, prof));
-  if (is_flip(j.rounding) && !flagged(j, b))
+  if (oracle::is_flip(j.rounding) && !oracle::flip_flagged(j, b))
     qf::fail(kTarget, std::string("FLIP NOT FLAGGED: ") + oracle::class_name(j.rounding) + " at quadric " +
                           std::to_string(j.flip_quad) + " -- " + b.describe() + context(v, prof));
 

@@ -247,23 +247,6 @@ qv::Result result_of(const core::Output& o) {
   return r;
 }
 
-bool is_flip(qo::Class c) {
-  using C = qo::Class;
-  return c == C::kFlipAZero || c == C::kFlipDiscSign || c == C::kFlipEpsT1 || c == C::kFlipEpsT0 ||
-         c == C::kFlipNearest || c == C::kFlipCap;
-}
-
-// The flag bound() must have set for a branch flip of one quadric.
-bool quad_flagged(qo::Class flip, const qo::QuadBounds& b) {
-  switch (flip) {
-    case qo::Class::kFlipAZero: return b.at_risk_a_zero;
-    case qo::Class::kFlipDiscSign: return b.at_risk_disc_sign;
-    case qo::Class::kFlipEpsT1: return b.at_risk_t1_eps;
-    case qo::Class::kFlipEpsT0: return b.at_risk_t0_eps;
-    default: return false;
-  }
-}
-
 std::string field_report(const char* name, const qo::FieldCheck& f) {
   std::ostringstream s;
   s << name << ": bound " << std::hexfloat << f.bound << " observed " << f.observed << " exact " << f.exact
@@ -397,16 +380,14 @@ QC_PROP(Bounds, ErrorWithinBoundFlipsOnlyAtRisk, 3000, ()) {
       const qo::Class f = j.quads[x].flip;
       if (f == qo::Class::kAgreesExactly) continue;
       any_flip = true;
-      if (!quad_flagged(f, b.quads[x]))
+      if (!qo::quad_flagged(f, b.quads[x]))
         RC_FAIL(std::string(preset.name) + std::string(": quadric ") + std::to_string(x) + " " + qo::class_name(f) +
                 " not at risk: " + b.describe());
     }
     // The vector's class.
-    if (is_flip(j.rounding)) {
+    if (qo::is_flip(j.rounding)) {
       any_flip = true;
-      const bool flagged = j.rounding == qo::Class::kFlipNearest ? (b.at_risk_nearest || b.at_risk_cap)
-                           : j.rounding == qo::Class::kFlipCap   ? b.at_risk_cap
-                                                                  : j.flip_quad >= 0 && quad_flagged(j.rounding, b.quads[static_cast<std::size_t>(j.flip_quad)]);
+      const bool flagged = qo::flip_flagged(j, b);
       if (!flagged) RC_FAIL(std::string(preset.name) + std::string(": ") + qo::class_name(j.rounding) + " not at risk: " + b.describe());
     }
     // Nothing at risk: the kernel's decisions are (a)'s, so its hit is (a)'s.

@@ -186,22 +186,6 @@ double ratio_of(const FieldCheck& f) {
   return f.observed / f.bound;
 }
 
-// Whether the bound flagged the decision that the judge found flipped.
-bool flip_flagged(const Judgement& j, const VectorBounds& b) {
-  const auto q = j.flip_quad;
-  auto quad_flag = [&](bool QuadBounds::*m) {
-    return q >= 0 && static_cast<std::size_t>(q) < b.quads.size() && b.quads[static_cast<std::size_t>(q)].*m;
-  };
-  switch (j.rounding) {
-    case Class::kFlipAZero: return quad_flag(&QuadBounds::at_risk_a_zero);
-    case Class::kFlipDiscSign: return quad_flag(&QuadBounds::at_risk_disc_sign);
-    case Class::kFlipEpsT1: return quad_flag(&QuadBounds::at_risk_t1_eps);
-    case Class::kFlipEpsT0: return quad_flag(&QuadBounds::at_risk_t0_eps);
-    case Class::kFlipNearest: return b.at_risk_nearest || b.at_risk_cap;
-    case Class::kFlipCap: return b.at_risk_cap;
-    default: return true;
-  }
-}
 
 // The bound beside the measured error (Judgement::bound_*).
 void attach_bound(Judgement& j, const vectors::Vector& v, const core::Trace& tr, const Options& opt,
@@ -258,6 +242,37 @@ void attach_bound(Judgement& j, const vectors::Vector& v, const core::Trace& tr,
 }
 
 }  // namespace
+
+// ---- Flips and their flags (oracle.hpp) ---------------------------------------
+
+bool is_flip(Class c) {
+  return c == Class::kFlipAZero || c == Class::kFlipDiscSign || c == Class::kFlipEpsT1 || c == Class::kFlipEpsT0 ||
+         c == Class::kFlipNearest || c == Class::kFlipCap;
+}
+
+bool quad_flagged(Class flip, const QuadBounds& q) {
+  switch (flip) {
+    case Class::kFlipAZero: return q.at_risk_a_zero;
+    case Class::kFlipDiscSign: return q.at_risk_disc_sign;
+    case Class::kFlipEpsT1: return q.at_risk_t1_eps;
+    case Class::kFlipEpsT0: return q.at_risk_t0_eps;
+    default: return false;
+  }
+}
+
+bool flip_flagged(const Judgement& j, const VectorBounds& b) {
+  switch (j.rounding) {
+    case Class::kFlipAZero:
+    case Class::kFlipDiscSign:
+    case Class::kFlipEpsT1:
+    case Class::kFlipEpsT0:
+      return j.flip_quad >= 0 && static_cast<std::size_t>(j.flip_quad) < b.quads.size() &&
+             quad_flagged(j.rounding, b.quads[static_cast<std::size_t>(j.flip_quad)]);
+    case Class::kFlipNearest: return b.at_risk_nearest || b.at_risk_cap;
+    case Class::kFlipCap: return b.at_risk_cap;
+    default: return true;
+  }
+}
 
 Judgement judge(const vectors::Vector& v, const vectors::Result& res, const Options& opt) {
   Judgement j;

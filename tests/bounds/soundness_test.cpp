@@ -64,26 +64,6 @@ void dump(const vectors::Vector& v, const core::Profile& p, const char* what) {
   std::fprintf(stderr, "\n");
 }
 
-bool flagged_for(const oracle::Judgement& j, const oracle::VectorBounds& b) {
-  const auto q = j.flip_quad;
-  auto quad_flag = [&](bool oracle::QuadBounds::*m) {
-    return q >= 0 && static_cast<std::size_t>(q) < b.quads.size() && b.quads[static_cast<std::size_t>(q)].*m;
-  };
-  switch (j.rounding) {
-    case Class::kFlipAZero: return quad_flag(&oracle::QuadBounds::at_risk_a_zero);
-    case Class::kFlipDiscSign: return quad_flag(&oracle::QuadBounds::at_risk_disc_sign);
-    case Class::kFlipEpsT1: return quad_flag(&oracle::QuadBounds::at_risk_t1_eps);
-    case Class::kFlipEpsT0: return quad_flag(&oracle::QuadBounds::at_risk_t0_eps);
-    case Class::kFlipNearest: return b.at_risk_nearest || b.at_risk_cap;
-    case Class::kFlipCap: return b.at_risk_cap;
-    default: return true;
-  }
-}
-
-bool is_flip(Class c) {
-  return c == Class::kFlipAZero || c == Class::kFlipDiscSign || c == Class::kFlipEpsT1 || c == Class::kFlipEpsT0 ||
-         c == Class::kFlipNearest || c == Class::kFlipCap;
-}
 
 // `base` vectors at scale 1, bounded by `method`.
 void soundness(oracle::BoundMethod method, double base) {
@@ -150,11 +130,11 @@ void soundness(oracle::BoundMethod method, double base) {
       oracle::Options opt;
       opt.profile = prof;
       const oracle::Judgement j = oracle::judge(v, res, opt);
-      if (is_flip(j.rounding)) {
+      if (oracle::is_flip(j.rounding)) {
         flips_total.fetch_add(1);
         ++loc.flips[fi];
         flips_by[static_cast<std::size_t>(j.rounding) - static_cast<std::size_t>(Class::kFlipAZero)].fetch_add(1);
-        if (!flagged_for(j, b) && unflagged.fetch_add(1) < 10) {
+        if (!oracle::flip_flagged(j, b) && unflagged.fetch_add(1) < 10) {
           std::lock_guard<std::mutex> lk(print);
           dump(v, prof, (std::string("FLIP NOT FLAGGED: ") + oracle::class_name(j.rounding) + " -- " + b.describe()).c_str());
         }

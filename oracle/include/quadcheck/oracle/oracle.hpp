@@ -232,6 +232,16 @@ inline constexpr const char* kOracleBackend = "oracle";
 Judgement judge(const vectors::Vector& v, const vectors::Result& kernel_result,
                 const Options& opt = {});
 
+// The classes of a decision flipped by rounding (kFlipAZero .. kFlipCap).
+bool is_flip(Class c);
+// Whether a quadric's bounds flag the decision of a per-quadric flip class
+// (a_zero, disc_sign, t1_eps, t0_eps; false for the others).
+bool quad_flagged(Class flip, const QuadBounds& q);
+// Whether the bound flagged the decision the judgement found flipped: the
+// flip quadric's flag, nearest or cap for kFlipNearest, cap for kFlipCap;
+// true when j.rounding is not a flip. judge() counts a false as a bound bug.
+bool flip_flagged(const Judgement& j, const VectorBounds& b);
+
 // ---- Counters --------------------------------------------------------------
 
 // How often each path ran since the last reset (process-wide, atomic).
