@@ -83,13 +83,7 @@ const Set& get_set(std::int64_t which) {
     qc::Trace tr;
     const qc::Output o = qc::evaluate(v.input(), qc::Profile{}, &tr);
     s.traces.push_back(tr);
-    qv::Result r;
-    r.id = v.id;
-    r.words = o.words;
-    r.status = o.status;
-    r.backend = "core";
-    r.profile = "intended";
-    s.results.push_back(std::move(r));
+    s.results.push_back(qv::core_result(v.id, o, "intended"));
   }
   // BM_Core's time per pass, for the ratio: the best of a few ~0.1 s rounds.
   const int passes = std::max(1, static_cast<int>(2e7 / std::max(1.0, s.tests)));

@@ -83,12 +83,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   core::Trace tr;
   const core::Output out = core::evaluate(v.input(), prof, &tr);
-  quadcheck::vectors::Result res;
-  res.id = v.id;
-  res.words = out.words;
-  res.status = out.status;
-  res.backend = "core";
-  res.profile = core::profile_name(prof);
+  const quadcheck::vectors::Result res = quadcheck::vectors::core_result(v.id, out, core::profile_name(prof));
   oracle::Options opt;
   opt.profile = prof;
 

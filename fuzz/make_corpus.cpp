@@ -111,12 +111,7 @@ void vector_files(const fs::path& root, const std::vector<Bytes>& kernel_seeds) 
     vec += qv::format_vector_line(v) + "\n";
     const core::Profile prof = k % 2 ? *core::find_preset("hw-ftz") : core::Profile{};
     const core::Output o = core::evaluate(v.input(), prof);
-    qv::Result r;
-    r.id = v.id;
-    r.words = o.words;
-    r.status = o.status;
-    r.backend = "core";
-    r.profile = core::profile_name(prof);
+    qv::Result r = qv::core_result(v.id, o, core::profile_name(prof));
     res += qv::format_result_line(r) + "\n";
     oracle::Options opt;
     opt.profile = prof;
@@ -216,11 +211,7 @@ void judge_inputs(const fs::path& root) {
     const core::Profile prof = qf::pick_profile(in);
     const qv::Vector v = qf::build_vector(in, 4);
     const core::Output o = core::evaluate(v.input(), prof);
-    qv::Result r;
-    r.id = v.id;
-    r.words = o.words;
-    r.status = o.status;
-    r.backend = "core";
+    const qv::Result r = qv::core_result(v.id, o);
     oracle::Options opt;
     opt.profile = prof;
     const oracle::Judgement j = oracle::judge(v, r, opt);

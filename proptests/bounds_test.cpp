@@ -239,14 +239,6 @@ rc::Gen<qv::Vector> gen_adversarial() {
                         gen_near_cap(), gen_near_tie(), gen_bits_vector(2), gen_int_vector(3));
 }
 
-qv::Result result_of(const core::Output& o) {
-  qv::Result r;
-  r.words = o.words;
-  r.status = o.status;
-  r.backend = "core";
-  return r;
-}
-
 std::string field_report(const char* name, const qo::FieldCheck& f) {
   std::ostringstream s;
   s << name << ": bound " << std::hexfloat << f.bound << " observed " << f.observed << " exact " << f.exact
@@ -362,7 +354,7 @@ QC_PROP(Bounds, ErrorWithinBoundFlipsOnlyAtRisk, 3000, ()) {
     }
     qo::Options opt;
     opt.profile = preset.profile;
-    const qo::Judgement j = qo::judge(v, result_of(out), opt);
+    const qo::Judgement j = qo::judge(v, qv::core_result(v.id, out), opt);
     RC_ASSERT(j.backend_matches_model);
     RC_ASSERT(j.cls != qo::Class::kUnexplained);
     RC_ASSERT(b.defined == (j.domain == qo::Domain::kOk));

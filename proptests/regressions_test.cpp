@@ -22,13 +22,7 @@ qv::Vector parse(const std::string& line) {
   return v;
 }
 qv::Result model(const qv::Vector& v) {
-  const core::Output o = core::evaluate(v.input());
-  qv::Result r;
-  r.id = v.id;
-  r.words = o.words;
-  r.status = o.status;
-  r.backend = "core";
-  return r;
+  return qv::core_result(v.id, core::evaluate(v.input()));
 }
 qo::Class cls(const qv::Vector& v) { return qo::judge(v, model(v)).cls; }
 std::string name(const qv::Vector& v) {

@@ -124,9 +124,7 @@ void soundness(oracle::BoundMethod method, double base) {
         for (std::size_t k = 0; k < 3; ++k) loc.add(fi, 8, c.point[k]), loc.add(fi, 9, c.normal[k]);
       }
       // Decisions: judge the core model's own words.
-      vectors::Result res;
-      res.words = out.words;
-      res.status = out.status;
+      const vectors::Result res = vectors::core_result(v.id, out);
       oracle::Options opt;
       opt.profile = prof;
       const oracle::Judgement j = oracle::judge(v, res, opt);

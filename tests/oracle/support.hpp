@@ -26,13 +26,7 @@ inline vectors::Vector make(std::initializer_list<vectors::Coeffs> quads, core::
 
 // The core model's result for v: what the kernel computes under `p`.
 inline vectors::Result model_result(const vectors::Vector& v, const core::Profile& p = {}) {
-  const core::Output o = core::evaluate(v.input(), p);
-  vectors::Result r;
-  r.id = v.id;
-  r.words = o.words;
-  r.status = o.status;
-  r.backend = std::string("core");
-  return r;
+  return vectors::core_result(v.id, core::evaluate(v.input(), p));
 }
 
 // Unit sphere x^2 + y^2 + z^2 - 1 = 0 (and its negation).

@@ -48,6 +48,18 @@ struct Result {
   std::optional<core::Words8> geometric;
 };
 
+// The core model's result for a vector: its output words and status, backend
+// "core", and a profile name (empty when the caller names none).
+inline Result core_result(std::string id, const core::Output& out, std::string profile = {}) {
+  Result r;
+  r.id = std::move(id);
+  r.words = out.words;
+  r.status = out.status;
+  r.backend = "core";
+  r.profile = std::move(profile);
+  return r;
+}
+
 // The provenance header: the first line of a file, `{"quadcheck": {...}}`.
 struct Provenance {
   std::string kind;        // "vectors" or "results"
