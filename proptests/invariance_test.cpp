@@ -27,6 +27,17 @@ bool same_words(const core::Words8& a, const core::Words8& b, std::size_t from, 
   return true;
 }
 
+// The unit normal (words 4-6) after scaling the quadric by a factor: the
+// same, negated on a hit when the factor is negative (a zero of either sign
+// and any NaN count as equal).
+void assert_normal_scaled(const qo::Reference& a, const qo::Reference& b, bool negated) {
+  for (std::size_t c = 4; c < 7; ++c) {
+    const float want = (negated && a.index >= 0) ? core::negate(a.words[c]) : a.words[c];
+    if (core::is_nan(want)) RC_ASSERT(core::is_nan(b.words[c]));
+    else RC_ASSERT(core::bits(want) == core::bits(b.words[c]) || (want == 0 && b.words[c] == 0));
+  }
+}
+
 }  // namespace
 
 // ---- Scaling all ten coefficients ------------------------------------------------
@@ -48,11 +59,7 @@ QC_PROP(GeometricTruth, InvariantUnderPowerOfTwoCoefficientScaling, 3000, ()) {
   RC_ASSERT(a.index == b.index);
   RC_ASSERT(same_words(a.words, b.words, 0, 4));
   RC_ASSERT(core::bits(a.words[7]) == core::bits(b.words[7]));
-  for (std::size_t c = 4; c < 7; ++c) {
-    const float want = (negative && a.index >= 0) ? core::negate(a.words[c]) : a.words[c];
-    if (core::is_nan(want)) RC_ASSERT(core::is_nan(b.words[c]));
-    else RC_ASSERT(core::bits(want) == core::bits(b.words[c]) || (want == 0 && b.words[c] == 0));
-  }
+  assert_normal_scaled(a, b, negative);
 }
 
 // General factors (3, -5, 0.75, ...) where every scaled coefficient is exact.
@@ -69,11 +76,7 @@ QC_PROP(GeometricTruth, InvariantUnderExactGeneralScaling, 2000, ()) {
   log_ref("scaled", b);
   RC_ASSERT(a.index == b.index);
   RC_ASSERT(same_words(a.words, b.words, 0, 4));
-  for (std::size_t c = 4; c < 7; ++c) {
-    const float want = (f < 0 && a.index >= 0) ? core::negate(a.words[c]) : a.words[c];
-    if (core::is_nan(want)) RC_ASSERT(core::is_nan(b.words[c]));
-    else RC_ASSERT(core::bits(want) == core::bits(b.words[c]) || (want == 0 && b.words[c] == 0));
-  }
+  assert_normal_scaled(a, b, f < 0);
 }
 
 // The kernel: bit-exact invariant under positive power-of-two factors as long
