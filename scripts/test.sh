@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds quadcheck and runs every test.
-#   bash scripts/test.sh            # release build, all ctest labels
+#   bash scripts/test.sh            # release build, every ctest label but nightly
 # QUADCHECK_SCALE=100 raises the case counts of property and fuzz-replay tests.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,8 +21,10 @@ QUADCHECK_FUZZ_SECONDS="${QUADCHECK_FUZZ_SMOKE_SECONDS:-15}" QUADCHECK_FUZZ_JOBS
   QUADCHECK_FUZZ_OUT=out/fuzz-smoke bash scripts/fuzz.sh || fuzz_status=1
 status=0
 if [ "$fuzz_status" -ne 0 ]; then status=1; fi
-echo "== ctest: release (all labels) =="
-ctest --preset release -j "$jobs" || status=1
+# Label `nightly` marks the slow suites (the nightly job runs them with
+# `ctest --preset release -L nightly`); every other label runs here.
+echo "== ctest: release (every label but nightly) =="
+ctest --preset release -j "$jobs" -LE nightly || status=1
 echo "== ctest: asan-ubsan (label unit) =="
 ctest --preset asan-ubsan -j "$jobs" -L unit || status=1
 exit $status
