@@ -1,0 +1,73 @@
+// quadcheck core: the batch model, many kernel calls at once with SIMD.
+//
+// Every function here returns, for each kernel call, exactly the Output that
+// core::evaluate returns for it: the same 8 words, bit for bit, and the same
+// status, under every profile. The lanes of a SIMD vector are kernel calls
+// (rays); each lane runs the listing's first loop over its quadrics in order,
+// with the same float operations in the same order (IEEE add, mul, div and
+// sqrt round exactly in SIMD too; -ffp-contract=off holds for this code and
+// no fused multiply-add is ever called), the FTZ profile's flush of every
+// operand and result, the same decisions and the same first-minimum scan
+// (strict <, the first of equal t wins, 0 is no hit). The hit point and the
+// normal of the winning quadric, where the profile's NaN encoding matters,
+// are computed by core::evaluate itself (see batch.cpp).
+//
+// The SIMD code is compiled for AVX-512, AVX2 and a portable scalar fallback
+// (Highway's EMU128) and chosen at run time for the CPU (Highway's
+// HWY_DYNAMIC_DISPATCH); docs/core-model.md says why Highway.
+//
+// Scene-aware work (docs/core-model.md, "Batch core"):
+//  - hoisting: when every ray of a call shares its origin (a camera image),
+//    C of each quadric, which depends only on the origin, is computed once
+//    for the image, by core::quadratic itself, instead of once per ray;
+//  - skipping: none yet (see docs/core-model.md).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "quadcheck/core/kernel.hpp"
+#include "quadcheck/core/profile.hpp"
+
+namespace quadcheck::core {
+
+struct BatchOptions {
+  bool hoist = true;  // compute C once per shared origin (camera images)
+};
+
+// What a batch call did, for the bench: ray-quadric tests asked for, and
+// how many of them ran with C hoisted.
+struct BatchStats {
+  std::uint64_t tests = 0;
+  std::uint64_t hoisted = 0;
+};
+
+// One scene, many rays: out[i] = evaluate({out_init, rays[i], num_quads,
+// coeffs}, prof). out.size() must equal rays.size().
+void evaluate_rays(const Words8& out_init, std::int32_t num_quads, std::span<const float> coeffs,
+                   std::span<const Ray> rays, const Profile& prof, std::span<Output> out,
+                   const BatchOptions& opt = {}, BatchStats* stats = nullptr);
+
+// Any kernel calls: out[i] = evaluate(in[i], prof). Runs of consecutive calls
+// that share their coefficients (same span), num_quads and out_init go
+// through evaluate_rays; the others are evaluated lane by lane, each lane
+// with its own quadrics. out.size() must equal in.size().
+void evaluate_batch(std::span<const KernelInput> in, const Profile& prof, std::span<Output> out);
+
+// The same on `threads` threads (>= 1), each taking a contiguous share; the
+// result does not depend on the number of threads.
+void evaluate_batch(std::span<const KernelInput> in, const Profile& prof, std::span<Output> out,
+                    unsigned threads);
+
+// The SIMD target dispatch chose on this CPU ("AVX3", "AVX2", "EMU128", ...).
+const char* batch_target();
+
+// For tests: the targets compiled in and supported by this CPU, and forcing
+// one of them for the calls that follow (0 restores the normal choice).
+std::vector<std::int64_t> batch_targets();
+const char* batch_target_name(std::int64_t target);
+void force_batch_target(std::int64_t target);
+
+}  // namespace quadcheck::core

@@ -1,0 +1,478 @@
+// quadcheck core: the batch model (batch.hpp), SIMD with runtime dispatch.
+//
+// Highway compiles the part between HWY_BEFORE_NAMESPACE and
+// HWY_AFTER_NAMESPACE once per target (foreach_target.h re-includes this
+// file); the HWY_ONCE part, compiled once, prepares the lanes and calls the
+// best target through HWY_DYNAMIC_DISPATCH.
+//
+// The lanes are kernel calls. Lane l runs the listing's first loop for its
+// own call: quadric x = 0, 1, ... with the operations of core::quadratic and
+// core::quad_candidate in their order, then the scan's update
+// `t < best && t != 0`, so each lane sees its t_finals in the scalar order
+// and the first of equal t wins, as in core::nearest. Inside that loop the
+// NaN encoding cannot reach the output (kernel.hpp says why; the scalar model
+// uses the host's encoding there too), so the SIMD code computes IEEE values
+// and, under FTZ, flushes every operand and result exactly as
+// ArithPolicy::flush does. The winner's hit point, normal and index words,
+// where the profile's NaN rule matters, come from core::evaluate itself run
+// on the winning quadric alone (it is selected there too: its t is below the
+// initial t_final and not 0), so that code exists once.
+//
+// The epsilon compares. float(0.0008) = 0x3A51B717 lies below the double
+// 0.0008 and the next float 0x3A51B718 above it, so for a float t
+//   (double)t < 0.0008  <=>  t < 0x3A51B718      (eps=double)
+//   (double)t > 0.0008  <=>  t > 0x3A51B717      (eps=double and eps=float)
+// and eps=float's `t < 0x3A51B717` is a float compare already; NaN compares
+// false in all of them (static_asserts below).
+#include <algorithm>
+#include <cstring>
+#include <limits>
+#include <thread>
+
+#include "quadcheck/core/batch.hpp"
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "batch.cpp"
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
+#include "hwy/highway.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace quadcheck::core::batch_simd {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+using DF = hn::ScalableTag<float>;
+using DI = hn::RebindToSigned<DF>;
+using VF = hn::Vec<DF>;
+using VI = hn::Vec<DI>;
+using MF = hn::Mask<DF>;
+
+// The arithmetic of ArithPolicy<S, kHost> on vectors: IEEE result, then
+// flushed under FTZ. Never MulAdd: one rounding per operation.
+template <bool kFtz>
+struct VOps {
+  static HWY_INLINE VF flush(VF x) {
+    if constexpr (kFtz) {
+      const DF d;
+      const MF tiny = hn::Lt(hn::Abs(x), hn::Set(d, std::numeric_limits<float>::min()));
+      return hn::IfThenElse(tiny, hn::And(x, hn::SignBit(d)), x);
+    } else {
+      return x;
+    }
+  }
+  static HWY_INLINE VF add(VF a, VF b) { return flush(hn::Add(a, b)); }
+  static HWY_INLINE VF sub(VF a, VF b) { return flush(hn::Sub(a, b)); }
+  static HWY_INLINE VF mul(VF a, VF b) { return flush(hn::Mul(a, b)); }
+  static HWY_INLINE VF div(VF a, VF b) { return flush(hn::Div(a, b)); }
+  static HWY_INLINE VF sqrt(VF a) { return flush(hn::Sqrt(a)); }
+};
+
+// One quadric's coefficients (already loaded, i.e. flushed under FTZ) and
+// the doubled ones the listing forms (2*b, 2*c, 2*d, 2*f, 2*g, 2*i).
+struct Quad {
+  VF a, b, c, d, e, f, g, h, i, j;
+  VF tb, tc, td, tf, tg, ti;
+};
+// One ray per lane (loaded) and its three ray-only sums of the B term.
+struct RayV {
+  VF px, py, pz, dx, dy, dz;
+  VF rxy, rxz, ryz;  // px*dy + dx*py, px*dz + dx*pz, py*dz + dy*pz
+};
+
+template <bool kFtz>
+HWY_INLINE RayV MakeRay(VF px, VF py, VF pz, VF dx, VF dy, VF dz) {
+  using O = VOps<kFtz>;
+  return RayV{px, py, pz, dx, dy, dz, O::add(O::mul(px, dy), O::mul(dx, py)),
+              O::add(O::mul(px, dz), O::mul(dx, pz)), O::add(O::mul(py, dz), O::mul(dy, pz))};
+}
+
+template <bool kFtz>
+HWY_INLINE Quad Doubled(Quad q) {
+  using O = VOps<kFtz>;
+  const VF two = hn::Set(DF(), 2.0F);
+  q.tb = O::mul(two, q.b);
+  q.tc = O::mul(two, q.c);
+  q.td = O::mul(two, q.d);
+  q.tf = O::mul(two, q.f);
+  q.tg = O::mul(two, q.g);
+  q.ti = O::mul(two, q.i);
+  return q;
+}
+
+// t_finals[x] for each lane: core::quadratic then core::quad_candidate, with
+// the `continue` branches giving 0. kHoistC: C is given (computed once for
+// the shared origin by core::quadratic).
+template <bool kFtz, bool kHoistC>
+HWY_INLINE VF Candidate(const Quad& q, const RayV& r, VF c_given, VF below, VF above) {
+  using O = VOps<kFtz>;
+  const DF d;
+  const VF two = hn::Set(d, 2.0F), four = hn::Set(d, 4.0F), zero = hn::Zero(d);
+  const VF apx = O::mul(q.a, r.px), epy = O::mul(q.e, r.py), hpz = O::mul(q.h, r.pz);
+
+  VF A = O::mul(O::mul(q.a, r.dx), r.dx);
+  A = O::add(A, O::mul(O::mul(q.tb, r.dx), r.dy));
+  A = O::add(A, O::mul(O::mul(q.tc, r.dx), r.dz));
+  A = O::add(A, O::mul(O::mul(q.e, r.dy), r.dy));
+  A = O::add(A, O::mul(O::mul(q.tf, r.dy), r.dz));
+  A = O::add(A, O::mul(O::mul(q.h, r.dz), r.dz));
+
+  VF s = O::mul(apx, r.dx);
+  s = O::add(s, O::mul(q.b, r.rxy));
+  s = O::add(s, O::mul(q.c, r.rxz));
+  s = O::add(s, O::mul(q.d, r.dx));
+  s = O::add(s, O::mul(epy, r.dy));
+  s = O::add(s, O::mul(q.f, r.ryz));
+  s = O::add(s, O::mul(q.g, r.dy));
+  s = O::add(s, O::mul(hpz, r.dz));
+  s = O::add(s, O::mul(q.i, r.dz));
+  const VF B = O::mul(two, s);
+
+  VF C;
+  if constexpr (kHoistC) {
+    C = c_given;
+  } else {
+    C = O::mul(apx, r.px);
+    C = O::add(C, O::mul(O::mul(q.tb, r.px), r.py));
+    C = O::add(C, O::mul(O::mul(q.tc, r.px), r.pz));
+    C = O::add(C, O::mul(q.td, r.px));
+    C = O::add(C, O::mul(epy, r.py));
+    C = O::add(C, O::mul(O::mul(q.tf, r.py), r.pz));
+    C = O::add(C, O::mul(q.tg, r.py));
+    C = O::add(C, O::mul(hpz, r.pz));
+    C = O::add(C, O::mul(q.ti, r.pz));
+    C = O::add(C, q.j);
+  }
+
+  const MF a_zero = hn::Eq(A, zero);
+  const VF disc = O::sub(O::mul(B, B), O::mul(O::mul(four, A), C));
+  const MF skip1 = hn::Or(a_zero, hn::Lt(disc, zero));
+  const VF ds = O::sqrt(disc);
+  const VF two_a = O::mul(two, A);
+  const VF minus_b = hn::Xor(B, hn::SignBit(d));
+  const VF t0 = O::div(O::sub(minus_b, ds), two_a);
+  const VF t1 = O::div(O::add(minus_b, ds), two_a);
+  const MF skip = hn::Or(skip1, hn::Lt(t1, below));
+  const VF tf = hn::IfThenElse(hn::Gt(t0, above), t0, t1);
+  return hn::IfThenZeroElse(skip, tf);
+}
+
+// The scan's update, `t_finals[x] < t_final && t_finals[x] != 0`.
+HWY_INLINE void Scan(VF t, MF valid, int x, VF& best, VI& index) {
+  const DF d;
+  const DI di;
+  const MF take = hn::And(valid, hn::And(hn::Lt(t, best), hn::Ne(t, hn::Zero(d))));
+  best = hn::IfThenElse(take, t, best);
+  index = hn::IfThenElse(hn::RebindMask(di, take), hn::Set(di, x), index);
+}
+
+// Shared scene. `scene`: per quadric 16 floats (the 10 loaded coefficients,
+// then 2b 2c 2d 2f 2g 2i); `chost`: C per quadric for the shared origin, or
+// null. `ray`: six arrays (px py pz dx dy dz, loaded), `count` a multiple of
+// the lane count.
+template <bool kFtz, bool kHoistC>
+HWY_INLINE void SharedImpl(const float* scene, const float* chost, int n, const float* const* ray,
+                           std::size_t count, float below_f, float above_f, std::int32_t* idx_out,
+                           float* t_out) {
+  const DF d;
+  const DI di;
+  const std::size_t L = hn::Lanes(d);
+  const VF below = hn::Set(d, below_f), above = hn::Set(d, above_f);
+  const MF all = hn::FirstN(d, L);
+  for (std::size_t r0 = 0; r0 < count; r0 += L) {
+    const RayV r = MakeRay<kFtz>(hn::LoadU(d, ray[0] + r0), hn::LoadU(d, ray[1] + r0),
+                                 hn::LoadU(d, ray[2] + r0), hn::LoadU(d, ray[3] + r0),
+                                 hn::LoadU(d, ray[4] + r0), hn::LoadU(d, ray[5] + r0));
+    VF best = hn::Set(d, kInitialTFinal);
+    VI index = hn::Set(di, -1);
+    for (int x = 0; x < n; ++x) {
+      const float* s = scene + static_cast<std::size_t>(x) * 16;
+      const Quad q{hn::Set(d, s[0]),  hn::Set(d, s[1]),  hn::Set(d, s[2]),  hn::Set(d, s[3]),
+                   hn::Set(d, s[4]),  hn::Set(d, s[5]),  hn::Set(d, s[6]),  hn::Set(d, s[7]),
+                   hn::Set(d, s[8]),  hn::Set(d, s[9]),  hn::Set(d, s[10]), hn::Set(d, s[11]),
+                   hn::Set(d, s[12]), hn::Set(d, s[13]), hn::Set(d, s[14]), hn::Set(d, s[15])};
+      const VF c = kHoistC ? hn::Set(d, chost[x]) : hn::Zero(d);
+      Scan(Candidate<kFtz, kHoistC>(q, r, c, below, above), all, x, best, index);
+    }
+    hn::StoreU(best, d, t_out + r0);
+    hn::StoreU(index, di, idx_out + r0);
+  }
+}
+
+void Shared(const float* scene, const float* chost, int n, const float* const* ray, std::size_t count,
+            int ftz, float below, float above, std::int32_t* idx_out, float* t_out) {
+  if (ftz) {
+    if (chost) return SharedImpl<true, true>(scene, chost, n, ray, count, below, above, idx_out, t_out);
+    return SharedImpl<true, false>(scene, chost, n, ray, count, below, above, idx_out, t_out);
+  }
+  if (chost) return SharedImpl<false, true>(scene, chost, n, ray, count, below, above, idx_out, t_out);
+  return SharedImpl<false, false>(scene, chost, n, ray, count, below, above, idx_out, t_out);
+}
+
+// Calls with quadrics of their own. `stage`: for quadric x and coefficient k
+// the lanes' values at stage[(x * 10 + k) * L + l] (loaded; 0 beyond a
+// lane's count), `ray`: six arrays of L, `nq`: each lane's num_quads, `n`
+// the largest. Returns nothing; writes L entries of idx_out and t_out.
+template <bool kFtz>
+HWY_INLINE void StagedImpl(const float* stage, const float* ray, const std::int32_t* nq, int n,
+                           float below_f, float above_f, std::int32_t* idx_out, float* t_out) {
+  const DF d;
+  const DI di;
+  const std::size_t L = hn::Lanes(d);
+  const VF below = hn::Set(d, below_f), above = hn::Set(d, above_f);
+  const RayV r = MakeRay<kFtz>(hn::LoadU(d, ray), hn::LoadU(d, ray + L), hn::LoadU(d, ray + 2 * L),
+                               hn::LoadU(d, ray + 3 * L), hn::LoadU(d, ray + 4 * L),
+                               hn::LoadU(d, ray + 5 * L));
+  const VI counts = hn::LoadU(di, nq);
+  VF best = hn::Set(d, kInitialTFinal);
+  VI index = hn::Set(di, -1);
+  for (int x = 0; x < n; ++x) {
+    const float* s = stage + static_cast<std::size_t>(x) * 10 * L;
+    Quad q{};
+    q.a = hn::LoadU(d, s);
+    q.b = hn::LoadU(d, s + L);
+    q.c = hn::LoadU(d, s + 2 * L);
+    q.d = hn::LoadU(d, s + 3 * L);
+    q.e = hn::LoadU(d, s + 4 * L);
+    q.f = hn::LoadU(d, s + 5 * L);
+    q.g = hn::LoadU(d, s + 6 * L);
+    q.h = hn::LoadU(d, s + 7 * L);
+    q.i = hn::LoadU(d, s + 8 * L);
+    q.j = hn::LoadU(d, s + 9 * L);
+    q = Doubled<kFtz>(q);
+    const MF valid = hn::RebindMask(d, hn::Lt(hn::Set(di, x), counts));
+    Scan(Candidate<kFtz, false>(q, r, hn::Zero(d), below, above), valid, x, best, index);
+  }
+  hn::StoreU(best, d, t_out);
+  hn::StoreU(index, di, idx_out);
+}
+
+void Staged(const float* stage, const float* ray, const std::int32_t* nq, int n, int ftz, float below,
+            float above, std::int32_t* idx_out, float* t_out) {
+  if (ftz) return StagedImpl<true>(stage, ray, nq, n, below, above, idx_out, t_out);
+  return StagedImpl<false>(stage, ray, nq, n, below, above, idx_out, t_out);
+}
+
+static_assert(hn::MaxLanes(DF()) <= 16, "batch.cpp pads to 16 lanes");
+std::size_t LaneCount() { return hn::Lanes(DF()); }
+std::int64_t Target() { return HWY_TARGET; }
+
+}  // namespace HWY_NAMESPACE
+}  // namespace quadcheck::core::batch_simd
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace quadcheck::core {
+namespace batch_simd {
+HWY_EXPORT(Shared);
+HWY_EXPORT(Staged);
+HWY_EXPORT(LaneCount);
+HWY_EXPORT(Target);
+}  // namespace batch_simd
+
+namespace {
+
+constexpr float kEpsNext = from_bits(bits(kEpsilonAsFloat) + 1);
+static_assert(static_cast<double>(kEpsilonAsFloat) < kEpsilon && static_cast<double>(kEpsNext) > kEpsilon,
+              "float(0.0008) and the next float bracket the double 0.0008");
+// Rays are padded to a multiple of the widest target's lanes (AVX-512: 16 floats).
+constexpr std::size_t kMaxLanes = 16;
+constexpr std::size_t kSceneStride = 16;
+
+// `t < 0.0008` and `t > 0.0008` as float compares (see the file comment).
+float below_threshold(EpsCompare e) { return e == EpsCompare::kDouble ? kEpsNext : kEpsilonAsFloat; }
+
+bool status_ok(std::int32_t num_quads, std::size_t coeffs) {
+  return num_quads >= 0 && num_quads <= static_cast<std::int32_t>(layout::kMaxQuads) &&
+         coeffs >= static_cast<std::size_t>(num_quads) * layout::kCoeffsPerQuad;
+}
+
+// The words of a call whose first loop left `index` (the scan's winner).
+Output finish(const KernelInput& in, std::int32_t index, const Profile& prof) {
+  if (index < 0) {
+    Output o{in.out_init, Status::kOk};
+    o.words[layout::kOutT] = -1.0F;  // buff[0] = -1
+    return o;
+  }
+  KernelInput one = in;
+  one.num_quads = 1;
+  one.coeffs = in.coeffs.subspan(static_cast<std::size_t>(index) * layout::kCoeffsPerQuad,
+                                 layout::kCoeffsPerQuad);
+  Output o = evaluate(one, prof);
+  o.words[layout::kOutIndex] = static_cast<float>(index);  // A::from_int(success_index)
+  return o;
+}
+
+struct Scratch {
+  std::vector<float> ray[6];
+  std::vector<float> scene, chost, t, stage, lane_ray;
+  std::vector<std::int32_t> index, nq;
+};
+Scratch& scratch() {
+  thread_local Scratch s;
+  return s;
+}
+
+bool same_origin(const Ray& a, const Ray& b) {
+  return std::memcmp(a.origin.data(), b.origin.data(), sizeof a.origin) == 0;
+}
+
+void rays_impl(const Words8& out_init, std::int32_t num_quads, std::span<const float> coeffs,
+               std::span<const Ray> rays, const Profile& prof, std::span<Output> out,
+               const BatchOptions& opt, BatchStats* stats) {
+  const std::size_t count = rays.size();
+  if (!status_ok(num_quads, coeffs.size()) || count == 0) {
+    for (std::size_t i = 0; i < count; ++i)
+      out[i] = evaluate(KernelInput{out_init, rays[i], num_quads, coeffs}, prof);
+    return;
+  }
+  Scratch& sc = scratch();
+  const auto n = static_cast<std::size_t>(num_quads);
+  const std::size_t padded = (count + kMaxLanes - 1) / kMaxLanes * kMaxLanes;
+  bool hoist = opt.hoist;
+  for (std::size_t i = 1; hoist && i < count; ++i) hoist = same_origin(rays[i], rays[0]);
+  sc.scene.resize(n * kSceneStride);
+  sc.chost.resize(n);
+  with_arith(prof, [&]<typename A0>() {
+    using A = typename A0::ValueOnly;  // the loop's policy in core::evaluate
+    for (std::size_t k = 0; k < 6; ++k) {
+      sc.ray[k].resize(padded);
+      for (std::size_t i = 0; i < padded; ++i) {
+        const Ray& r = rays[i < count ? i : 0];
+        sc.ray[k][i] = A::load(k < 3 ? r.origin[k] : r.direction[k - 3]);
+      }
+    }
+    const float two = A::from_int(2);
+    for (std::size_t x = 0; x < n; ++x) {
+      const float* q = coeffs.data() + x * layout::kCoeffsPerQuad;
+      float* s = sc.scene.data() + x * kSceneStride;
+      for (std::size_t k = 0; k < layout::kCoeffsPerQuad; ++k) s[k] = A::load(q[k]);
+      const std::size_t doubled[6] = {layout::kB, layout::kC, layout::kD, layout::kF, layout::kG, layout::kI};
+      for (std::size_t k = 0; k < 6; ++k) s[10 + k] = A::mul(two, s[doubled[k]]);
+      if (hoist) sc.chost[x] = quadratic<A>(q, rays[0]).C;
+    }
+  });
+  sc.t.resize(padded);
+  sc.index.resize(padded);
+  const float* ray_ptr[6];
+  for (std::size_t k = 0; k < 6; ++k) ray_ptr[k] = sc.ray[k].data();
+  HWY_DYNAMIC_DISPATCH(batch_simd::Shared)
+  (sc.scene.data(), hoist ? sc.chost.data() : nullptr, static_cast<int>(n), ray_ptr, padded,
+   prof.sub == Subnormals::kFlushToZero ? 1 : 0, below_threshold(prof.eps), kEpsilonAsFloat,
+   sc.index.data(), sc.t.data());
+  for (std::size_t i = 0; i < count; ++i)
+    out[i] = finish(KernelInput{out_init, rays[i], num_quads, coeffs}, sc.index[i], prof);
+  if (stats) {
+    stats->tests += count * n;
+    if (hoist) stats->hoisted += count * n;
+  }
+}
+
+// Calls with quadrics of their own (every one status_ok), lane by lane.
+void staged_impl(std::span<const KernelInput* const> in, const Profile& prof, Output* const* out) {
+  Scratch& sc = scratch();
+  const std::size_t L = HWY_DYNAMIC_DISPATCH(batch_simd::LaneCount)();
+  sc.stage.resize(layout::kMaxQuads * layout::kCoeffsPerQuad * L);
+  sc.lane_ray.resize(6 * L);
+  sc.nq.resize(L);
+  sc.t.resize(L);
+  sc.index.resize(L);
+  with_arith(prof, [&]<typename A0>() {
+    using A = typename A0::ValueOnly;
+    for (std::size_t c0 = 0; c0 < in.size(); c0 += L) {
+      int n = 0;
+      for (std::size_t l = 0; l < L; ++l) {
+        const bool live = c0 + l < in.size();
+        const KernelInput& k = *in[live ? c0 + l : c0];
+        const std::int32_t nl = live ? k.num_quads : 0;
+        sc.nq[l] = nl;
+        n = std::max(n, static_cast<int>(nl));
+        for (std::size_t j = 0; j < 3; ++j) {
+          sc.lane_ray[j * L + l] = A::load(k.ray.origin[j]);
+          sc.lane_ray[(3 + j) * L + l] = A::load(k.ray.direction[j]);
+        }
+      }
+      for (std::size_t l = 0; l < L; ++l) {
+        const KernelInput& k = *in[c0 + l < in.size() ? c0 + l : c0];
+        for (int x = 0; x < n; ++x)
+          for (std::size_t j = 0; j < layout::kCoeffsPerQuad; ++j)
+            sc.stage[(static_cast<std::size_t>(x) * layout::kCoeffsPerQuad + j) * L + l] =
+                x < sc.nq[l] ? A::load(k.coeffs[static_cast<std::size_t>(x) * layout::kCoeffsPerQuad + j]) : 0.0F;
+      }
+      HWY_DYNAMIC_DISPATCH(batch_simd::Staged)
+      (sc.stage.data(), sc.lane_ray.data(), sc.nq.data(), n, prof.sub == Subnormals::kFlushToZero ? 1 : 0,
+       below_threshold(prof.eps), kEpsilonAsFloat, sc.index.data(), sc.t.data());
+      for (std::size_t l = 0; l < L && c0 + l < in.size(); ++l) *out[c0 + l] = finish(*in[c0 + l], sc.index[l], prof);
+    }
+  });
+}
+
+bool same_scene(const KernelInput& a, const KernelInput& b) {
+  if (a.num_quads != b.num_quads || a.coeffs.size() != b.coeffs.size()) return false;
+  if (std::memcmp(a.out_init.data(), b.out_init.data(), sizeof a.out_init) != 0) return false;
+  if (a.num_quads <= 0) return true;
+  const std::size_t used = static_cast<std::size_t>(a.num_quads) * layout::kCoeffsPerQuad;
+  return a.coeffs.data() == b.coeffs.data() ||
+         std::memcmp(a.coeffs.data(), b.coeffs.data(), used * sizeof(float)) == 0;
+}
+
+// A run of calls sharing a scene this long goes through evaluate_rays.
+constexpr std::size_t kMinSharedRun = 4;
+
+void batch_impl(std::span<const KernelInput> in, const Profile& prof, std::span<Output> out) {
+  std::vector<const KernelInput*> staged;
+  std::vector<Output*> staged_out;
+  std::vector<Ray> rays;
+  for (std::size_t i = 0; i < in.size();) {
+    std::size_t j = i + 1;
+    while (j < in.size() && same_scene(in[i], in[j])) ++j;
+    if (!status_ok(in[i].num_quads, in[i].coeffs.size())) {
+      for (std::size_t k = i; k < j; ++k) out[k] = evaluate(in[k], prof);
+    } else if (j - i >= kMinSharedRun) {
+      rays.clear();
+      for (std::size_t k = i; k < j; ++k) rays.push_back(in[k].ray);
+      // The run's own coefficient span is the first call's; the others are equal.
+      rays_impl(in[i].out_init, in[i].num_quads, in[i].coeffs, rays, prof, out.subspan(i, j - i), {}, nullptr);
+    } else {
+      for (std::size_t k = i; k < j; ++k) {
+        staged.push_back(&in[k]);
+        staged_out.push_back(&out[k]);
+      }
+    }
+    i = j;
+  }
+  if (!staged.empty()) staged_impl(staged, prof, staged_out.data());
+}
+
+}  // namespace
+
+void evaluate_rays(const Words8& out_init, std::int32_t num_quads, std::span<const float> coeffs,
+                   std::span<const Ray> rays, const Profile& prof, std::span<Output> out,
+                   const BatchOptions& opt, BatchStats* stats) {
+  rays_impl(out_init, num_quads, coeffs, rays, prof, out.first(rays.size()), opt, stats);
+}
+
+void evaluate_batch(std::span<const KernelInput> in, const Profile& prof, std::span<Output> out) {
+  batch_impl(in, prof, out.first(in.size()));
+}
+
+void evaluate_batch(std::span<const KernelInput> in, const Profile& prof, std::span<Output> out,
+                    unsigned threads) {
+  threads = std::max(1u, threads);
+  const std::size_t share = (in.size() + threads - 1) / threads;
+  if (threads == 1 || in.size() < 2 * kMaxLanes) return batch_impl(in, prof, out.first(in.size()));
+  std::vector<std::thread> pool;
+  for (std::size_t first = 0; first < in.size(); first += share) {
+    const std::size_t n = std::min(share, in.size() - first);
+    pool.emplace_back([=] { batch_impl(in.subspan(first, n), prof, out.subspan(first, n)); });
+  }
+  for (auto& t : pool) t.join();
+}
+
+const char* batch_target() { return hwy::TargetName(HWY_DYNAMIC_DISPATCH(batch_simd::Target)()); }
+
+std::vector<std::int64_t> batch_targets() { return hwy::SupportedAndGeneratedTargets(); }
+const char* batch_target_name(std::int64_t target) { return hwy::TargetName(target); }
+void force_batch_target(std::int64_t target) { hwy::SetSupportedTargetsForTest(target); }
+
+}  // namespace quadcheck::core
+#endif  // HWY_ONCE

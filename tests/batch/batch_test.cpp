@@ -1,0 +1,143 @@
+// The batch core (core/batch.hpp) against core::evaluate, word for word:
+// every vector of the default set, under the 24 profile corners (read
+// int32 | lp64 with an even and an odd word beyond, sub, nan, eps), on every
+// SIMD target compiled in and supported here, through both batch paths
+// (calls sharing a scene, calls with quadrics of their own) and on threads.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "quadcheck/core/batch.hpp"
+#include "quadcheck/core/float_bits.hpp"
+#include "quadcheck/vectors/generate.hpp"
+
+namespace qc = quadcheck::core;
+namespace qv = quadcheck::vectors;
+
+namespace {
+
+std::vector<qc::Profile> profile_corners() {
+  std::vector<qc::Profile> ps;
+  for (int r = 0; r < 3; ++r)
+    for (auto sub : {qc::Subnormals::kIeee, qc::Subnormals::kFlushToZero})
+      for (auto nan : {qc::NanMode::kX86, qc::NanMode::kCanonical})
+        for (auto eps : {qc::EpsCompare::kDouble, qc::EpsCompare::kFloat}) {
+          qc::Profile p;
+          p.read = r == 0 ? qc::InvSqrtRead::kInt32 : qc::InvSqrtRead::kLp64;
+          p.beyond = r == 2 ? 1u : 0x3FC00000u;
+          p.sub = sub;
+          p.nan = nan;
+          p.eps = eps;
+          ps.push_back(p);
+        }
+  return ps;
+}
+
+std::string hex_words(const qc::Output& o) {
+  std::string s = qc::status_name(o.status);
+  char b[12];
+  for (float w : o.words) std::snprintf(b, sizeof b, " %08X", qc::bits(w)), s += b;
+  return s;
+}
+
+// Counts the calls whose batch output differs from the scalar one; reports the first few.
+std::size_t compare(const std::vector<qc::KernelInput>& in, const std::vector<qc::Output>& got,
+                    const qc::Profile& p, const std::vector<std::string>& ids, const char* what) {
+  std::size_t bad = 0;
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const qc::Output want = qc::evaluate(in[i], p);
+    const std::string a = hex_words(want), b = hex_words(got[i]);
+    if (a != b && ++bad <= 3)
+      ADD_FAILURE() << what << " " << qc::to_spec(p) << " target " << qc::batch_target() << " " << ids[i]
+                    << "\n  scalar " << a << "\n  batch  " << b;
+  }
+  return bad;
+}
+
+struct DefaultSet {
+  std::vector<qv::Vector> vs;
+  std::vector<qc::KernelInput> in;
+  std::vector<std::string> ids;
+  DefaultSet() {
+    qv::families()[0].generate(qv::GenOptions{}, [&](const qv::Vector& v) { vs.push_back(v); });
+    for (const auto& v : vs) in.push_back(v.input()), ids.push_back(v.id);
+  }
+};
+const DefaultSet& default_set() {
+  static const DefaultSet s;
+  return s;
+}
+
+class Targets : public ::testing::Test {
+ protected:
+  void TearDown() override { qc::force_batch_target(0); }
+};
+
+}  // namespace
+
+// This CPU runs the best target compiled in; the scalar fallback is always there.
+TEST_F(Targets, DispatchAndFallback) {
+  const auto ts = qc::batch_targets();
+  ASSERT_FALSE(ts.empty());
+  bool emu = false;
+  for (auto t : ts) emu |= std::string(qc::batch_target_name(t)) == "EMU128" || std::string(qc::batch_target_name(t)) == "SCALAR";
+  EXPECT_TRUE(emu) << "the scalar fallback is compiled in";
+  EXPECT_EQ(std::string(qc::batch_target()), qc::batch_target_name(ts.front()));
+  for (auto t : ts) {
+    qc::force_batch_target(t);
+    EXPECT_EQ(std::string(qc::batch_target()), qc::batch_target_name(t));
+  }
+}
+
+// The whole default set, every profile corner, every target, both paths.
+TEST_F(Targets, DefaultSetEveryProfileEveryTarget) {
+  const auto& ds = default_set();
+  ASSERT_GT(ds.in.size(), 2000u);
+  std::vector<qc::Output> out(ds.in.size());
+  for (auto t : qc::batch_targets()) {
+    qc::force_batch_target(t);
+    for (const auto& p : profile_corners()) {
+      // As the file comes: camera scenes share their quadrics (evaluate_rays), the rest staged.
+      qc::evaluate_batch(ds.in, p, out);
+      EXPECT_EQ(compare(ds.in, out, p, ds.ids, "batch"), 0u);
+      // One call at a time: every call staged, alone in its lanes.
+      for (std::size_t i = 0; i < ds.in.size(); ++i) qc::evaluate_batch({&ds.in[i], 1}, p, {&out[i], 1});
+      EXPECT_EQ(compare(ds.in, out, p, ds.ids, "single"), 0u);
+    }
+  }
+}
+
+// Threads change nothing; nor does hoisting C for a shared origin.
+TEST(Batch, ThreadsAndHoisting) {
+  const auto& ds = default_set();
+  const qc::Profile p = *qc::find_preset("hw-ftz");
+  std::vector<qc::Output> one(ds.in.size()), three(ds.in.size());
+  qc::evaluate_batch(ds.in, p, one);
+  qc::evaluate_batch(ds.in, p, three, 3);
+  for (std::size_t i = 0; i < ds.in.size(); ++i) EXPECT_EQ(hex_words(one[i]), hex_words(three[i])) << ds.ids[i];
+
+  // scene-a: one origin, one set of quadrics, 400 rays.
+  std::vector<qc::Ray> rays;
+  std::size_t first = ds.in.size();
+  for (std::size_t i = 0; i < ds.in.size(); ++i)
+    if (ds.ids[i].rfind("scene-a/", 0) == 0) {
+      if (first == ds.in.size()) first = i;
+      rays.push_back(ds.in[i].ray);
+    }
+  ASSERT_EQ(rays.size(), 400u);
+  const qc::KernelInput& k = ds.in[first];
+  for (const auto& prof : profile_corners())
+    for (bool hoist : {false, true}) {
+      std::vector<qc::Output> out(rays.size());
+      qc::BatchStats st;
+      qc::evaluate_rays(k.out_init, k.num_quads, k.coeffs, rays, prof, out, qc::BatchOptions{hoist}, &st);
+      EXPECT_EQ(st.tests, rays.size() * static_cast<std::size_t>(k.num_quads));
+      EXPECT_EQ(st.hoisted, hoist ? st.tests : 0u);
+      for (std::size_t i = 0; i < rays.size(); ++i) {
+        const qc::Output want = qc::evaluate(qc::KernelInput{k.out_init, rays[i], k.num_quads, k.coeffs}, prof);
+        ASSERT_EQ(hex_words(out[i]), hex_words(want)) << qc::to_spec(prof) << " ray " << i << " hoist " << hoist;
+      }
+    }
+}
