@@ -27,6 +27,7 @@
 #include <algorithm>
 #include <cstring>
 #include <limits>
+#include <stdexcept>
 #include <thread>
 
 #include "quadcheck/core/batch.hpp"
@@ -286,8 +287,10 @@ bool status_ok(std::int32_t num_quads, std::size_t coeffs) {
          coeffs >= static_cast<std::size_t>(num_quads) * layout::kCoeffsPerQuad;
 }
 
-// The words of a call whose first loop left `index` (the scan's winner).
-Output finish(const KernelInput& in, std::int32_t index, const Profile& prof) {
+// The words of a call whose first loop left `index` and `t` (the scan's
+// winner). The scalar model, run on the winner alone, must select it with
+// the same t: anything else is a fault of the SIMD code, never hidden.
+Output finish(const KernelInput& in, std::int32_t index, float t, const Profile& prof) {
   if (index < 0) {
     Output o{in.out_init, Status::kOk};
     o.words[layout::kOutT] = -1.0F;  // buff[0] = -1
@@ -298,6 +301,8 @@ Output finish(const KernelInput& in, std::int32_t index, const Profile& prof) {
   one.coeffs = in.coeffs.subspan(static_cast<std::size_t>(index) * layout::kCoeffsPerQuad,
                                  layout::kCoeffsPerQuad);
   Output o = evaluate(one, prof);
+  if (!o.hit() || bits(o.words[layout::kOutT]) != bits(t))
+    throw std::logic_error("quadcheck batch core: a SIMD lane disagrees with the scalar model");
   o.words[layout::kOutIndex] = static_cast<float>(index);  // A::from_int(success_index)
   return o;
 }
@@ -360,7 +365,7 @@ void rays_impl(const Words8& out_init, std::int32_t num_quads, std::span<const f
    prof.sub == Subnormals::kFlushToZero ? 1 : 0, below_threshold(prof.eps), kEpsilonAsFloat,
    sc.index.data(), sc.t.data());
   for (std::size_t i = 0; i < count; ++i)
-    out[i] = finish(KernelInput{out_init, rays[i], num_quads, coeffs}, sc.index[i], prof);
+    out[i] = finish(KernelInput{out_init, rays[i], num_quads, coeffs}, sc.index[i], sc.t[i], prof);
   if (stats) {
     stats->tests += count * n;
     if (hoist) stats->hoisted += count * n;
@@ -401,7 +406,7 @@ void staged_impl(std::span<const KernelInput* const> in, const Profile& prof, Ou
       HWY_DYNAMIC_DISPATCH(batch_simd::Staged)
       (sc.stage.data(), sc.lane_ray.data(), sc.nq.data(), n, prof.sub == Subnormals::kFlushToZero ? 1 : 0,
        below_threshold(prof.eps), kEpsilonAsFloat, sc.index.data(), sc.t.data());
-      for (std::size_t l = 0; l < L && c0 + l < in.size(); ++l) *out[c0 + l] = finish(*in[c0 + l], sc.index[l], prof);
+      for (std::size_t l = 0; l < L && c0 + l < in.size(); ++l) *out[c0 + l] = finish(*in[c0 + l], sc.index[l], sc.t[l], prof);
     }
   });
 }

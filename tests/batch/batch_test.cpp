@@ -141,3 +141,30 @@ TEST(Batch, ThreadsAndHoisting) {
       }
     }
 }
+
+// t1 at and around float(0.0008), where eps=double and eps=float differ: the
+// planes z = 0 and z = t (z^2 - t z = 0) seen from the origin along +z give
+// A = 1, B = -t, C = 0, so t0 = 0 and t1 = t exactly.
+TEST_F(Targets, EpsilonEdgeOfTheFarRoot) {
+  std::vector<std::vector<float>> coeffs;
+  std::vector<qc::KernelInput> in;
+  for (int k = -3; k <= 3; ++k) {
+    const float t = qc::from_bits(static_cast<std::uint32_t>(static_cast<std::int64_t>(qc::bits(qc::kEpsilonAsFloat)) + k));
+    coeffs.push_back({0, 0, 0, 0, 0, 0, 0, 1, -t / 2, 0});
+  }
+  for (int rep = 0; rep < 2; ++rep)  // staged (one each) and shared (runs of 4+)
+    for (const auto& c : coeffs)
+      for (int r = 0; r < (rep ? 5 : 1); ++r) in.push_back(qc::KernelInput{{}, {{0, 0, 0}, {0, 0, 1}}, 1, c});
+  std::vector<std::string> ids(in.size(), "epsilon-edge");
+  std::vector<qc::Output> out(in.size());
+  std::size_t hits = 0;
+  for (auto t : qc::batch_targets()) {
+    qc::force_batch_target(t);
+    for (const auto& p : profile_corners()) {
+      qc::evaluate_batch(in, p, out);
+      EXPECT_EQ(compare(in, out, p, ids, "epsilon"), 0u);
+      for (const auto& o : out) hits += o.hit();
+    }
+  }
+  EXPECT_GT(hits, 0u);
+}
