@@ -8,3 +8,14 @@ target_link_libraries(bench_core PRIVATE quadcheck::core benchmark::benchmark qu
 add_executable(bench_oracle bench_oracle.cpp)
 target_link_libraries(bench_oracle PRIVATE quadcheck::oracle quadcheck::vectors quadcheck::core
                       benchmark::benchmark quadcheck_warnings)
+
+# The paper's listing at -O2 (the intended 32-bit read, as listing_int32.cpp
+# builds it for hw/), for BM_Listing50 in bench_core: the plain C loop the
+# model is measured against. One rounding per operation, as everywhere.
+add_library(bench_listing_o2 STATIC ${PROJECT_SOURCE_DIR}/hw/kernel/listing_int32.cpp)
+target_compile_definitions(bench_listing_o2 PRIVATE
+  dma_master_test=bench_listing_o2 calcInvSqRoot=bench_listing_o2_invsqrt)
+target_compile_options(bench_listing_o2 PRIVATE -O2 -ffp-contract=off -fno-fast-math -fno-sanitize=all -w)
+target_include_directories(bench_listing_o2 PRIVATE ${PROJECT_SOURCE_DIR}/hw/kernel)
+set_target_properties(bench_listing_o2 PROPERTIES CXX_STANDARD 20 CXX_EXTENSIONS OFF)
+target_link_libraries(bench_core PRIVATE quadcheck::core_batch bench_listing_o2)

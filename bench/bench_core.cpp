@@ -1,7 +1,16 @@
-// Throughput of the scalar core model.
+// Throughput of the core model, scalar and batch, beside the paper's listing.
 //
+//  BM_Listing50: the paper's listing (hw/kernel, intended 32-bit read)
+//    compiled at -O2 -ffp-contract=off, on the BM_Scalar50 workload.
 //  BM_Scalar50/<profile>: one 20x20 camera image against a 50-quadric scene,
 //    reported as ray-quadric tests per second ("tests/s").
+//  BM_Batch50/<profile>: the same image on the batch core (core/batch.hpp),
+//    C hoisted for the camera's one origin; BM_Batch50NoHoist without it;
+//    BM_BatchStaged50: every ray as a call with quadrics of its own (the
+//    path of vector files whose calls do not share a scene).
+//  BM_Table1/<quads>: the paper's Table 1 workload (a 20x20 image over 1..500
+//    quadrics, batches of 50 as the paper's host drives the board) on the
+//    batch core, with the paper's FPGA and Python figures beside it.
 //  BM_Image/<quads>: one 20x20 image over 1..500 quadrics in batches of 50,
 //    as the paper's Python host drives the board (Table 1, "Per-Image").
 #include <benchmark/benchmark.h>
@@ -9,7 +18,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "listing_o2.hpp"
 #include "quadcheck/core.hpp"
+#include "quadcheck/core/batch.hpp"
 
 namespace qc = quadcheck::core;
 
@@ -74,6 +85,140 @@ void BM_Scalar50(benchmark::State& state, const char* profile_name) {
 BENCHMARK_CAPTURE(BM_Scalar50, intended, "intended");
 BENCHMARK_CAPTURE(BM_Scalar50, csim_lp64, "csim-lp64");
 BENCHMARK_CAPTURE(BM_Scalar50, hw_ftz, "hw-ftz");
+
+// The listing itself: the 514-word buffer holds the scene; each ray is
+// written into words 8-13 and the kernel called.
+void BM_Listing50(benchmark::State& state) {
+  const auto coeffs = scene(50, 1);
+  const auto rays = camera(20, 20);
+  std::vector<float> buf(qc::layout::kBufferWords, 0.0F);
+  std::copy(coeffs.begin(), coeffs.end(), buf.begin() + qc::layout::kQuadBase);
+  std::uint64_t hits = 0;
+  for (auto _ : state) {
+    for (const auto& r : rays) {
+      for (std::size_t k = 0; k < 3; ++k) {
+        buf[qc::layout::kRayOrigin + k] = r.origin[k];
+        buf[qc::layout::kRayDirection + k] = r.direction[k];
+      }
+      bench_listing_o2(buf.data(), 50);
+      hits += qc::bits(buf[0]) != qc::bits(-1.0F);
+      benchmark::DoNotOptimize(buf.data());
+    }
+  }
+  const double tests = static_cast<double>(state.iterations()) * static_cast<double>(rays.size()) * 50;
+  state.counters["tests/s"] = benchmark::Counter(tests, benchmark::Counter::kIsRate);
+  state.counters["hit_frac"] =
+      static_cast<double>(hits) / (static_cast<double>(state.iterations()) * static_cast<double>(rays.size()));
+}
+BENCHMARK(BM_Listing50);
+
+void batch50(benchmark::State& state, const char* profile_name, bool hoist) {
+  const qc::Profile prof = *qc::find_preset(profile_name);
+  const auto coeffs = scene(50, 1);
+  const auto rays = camera(20, 20);
+  std::vector<qc::Output> out(rays.size());
+  std::uint64_t hits = 0;
+  qc::BatchStats st;
+  for (auto _ : state) {
+    qc::evaluate_rays({}, 50, coeffs, rays, prof, out, qc::BatchOptions{hoist}, &st);
+    for (const auto& o : out) hits += o.hit();
+    benchmark::DoNotOptimize(out.data());
+  }
+  const double tests = static_cast<double>(state.iterations()) * static_cast<double>(rays.size()) * 50;
+  state.counters["tests/s"] = benchmark::Counter(tests, benchmark::Counter::kIsRate);
+  state.counters["hit_frac"] =
+      static_cast<double>(hits) / (static_cast<double>(state.iterations()) * static_cast<double>(rays.size()));
+  state.counters["hoisted"] = st.tests ? static_cast<double>(st.hoisted) / static_cast<double>(st.tests) : 0.0;
+  state.SetLabel(qc::batch_target());
+}
+void BM_Batch50(benchmark::State& state, const char* profile_name) { batch50(state, profile_name, true); }
+BENCHMARK_CAPTURE(BM_Batch50, intended, "intended");
+BENCHMARK_CAPTURE(BM_Batch50, csim_lp64, "csim-lp64");
+BENCHMARK_CAPTURE(BM_Batch50, hw_ftz, "hw-ftz");
+void BM_Batch50NoHoist(benchmark::State& state, const char* profile_name) { batch50(state, profile_name, false); }
+BENCHMARK_CAPTURE(BM_Batch50NoHoist, intended, "intended");
+BENCHMARK_CAPTURE(BM_Batch50NoHoist, hw_ftz, "hw-ftz");
+
+// Every ray its own call with quadrics of its own: call i gets one of 7
+// seeded scenes (seed 1 + i % 7), so neighbouring calls never share a scene
+// and every call goes through the staged path.
+void BM_BatchStaged50(benchmark::State& state, const char* profile_name) {
+  const qc::Profile prof = *qc::find_preset(profile_name);
+  const auto rays = camera(20, 20);
+  std::vector<std::vector<float>> scenes;
+  std::vector<qc::KernelInput> in;
+  for (std::size_t i = 0; i < rays.size(); ++i) scenes.push_back(scene(50, 1 + (i % 7)));
+  for (std::size_t i = 0; i < rays.size(); ++i) in.push_back(qc::KernelInput{{}, rays[i], 50, scenes[i]});
+  std::vector<qc::Output> out(rays.size());
+  for (auto _ : state) {
+    qc::evaluate_batch(in, prof, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  const double tests = static_cast<double>(state.iterations()) * static_cast<double>(rays.size()) * 50;
+  state.counters["tests/s"] = benchmark::Counter(tests, benchmark::Counter::kIsRate);
+  state.SetLabel(qc::batch_target());
+}
+BENCHMARK_CAPTURE(BM_BatchStaged50, intended, "intended");
+BENCHMARK_CAPTURE(BM_BatchStaged50, hw_ftz, "hw-ftz");
+
+// The paper's Table 1 (appendix, "Raw Experimental Data"), rows 1, 10, 50,
+// 100, 250 and 500: seconds per quadric, per scene and per image, on the
+// board (FPGA hardware) and in Python.
+struct PaperRow {
+  int quads;
+  double fpga_quad, fpga_scene, fpga_image, py_quad, py_scene, py_image;
+};
+constexpr PaperRow kTable1[] = {
+    {1, 0.001147, 0.001492, 0.177155, 0.000178, 0.000309, 0.059006},
+    {10, 0.000107, 0.001412, 0.167881, 0.000129, 0.001421, 0.168165},
+    {50, 0.000021, 0.001412, 0.171652, 0.000127, 0.006472, 0.677768},
+    {100, 0.000021, 0.002445, 0.283320, 0.000127, 0.012794, 1.315872},
+    {250, 0.000020, 0.005455, 0.601885, 0.000127, 0.031851, 3.239508},
+    {500, 0.000020, 0.010548, 1.146608, 0.000127, 0.063397, 6.429039},
+};
+
+// One image as the paper's host makes it: every ray against each batch of
+// <= 50 quadrics (one kernel call per ray and batch, here one evaluate_rays
+// per batch), keeping the nearest hit over the batches.
+void BM_Table1(benchmark::State& state) {
+  const PaperRow& row = kTable1[state.range(0)];
+  const auto quads = static_cast<std::size_t>(row.quads);
+  const auto coeffs = scene(quads, 2);
+  const auto rays = camera(20, 20);
+  const qc::Profile prof{};
+  std::vector<qc::Output> out(rays.size());
+  std::vector<float> best(rays.size());
+  std::uint64_t hits = 0;
+  for (auto _ : state) {
+    std::fill(best.begin(), best.end(), -1.0F);
+    for (std::size_t first = 0; first < quads; first += qc::layout::kMaxQuads) {
+      const std::size_t n = std::min(qc::layout::kMaxQuads, quads - first);
+      qc::evaluate_rays({}, static_cast<std::int32_t>(n),
+                        std::span<const float>(coeffs).subspan(first * qc::layout::kCoeffsPerQuad,
+                                                               n * qc::layout::kCoeffsPerQuad),
+                        rays, prof, out);
+      for (std::size_t i = 0; i < rays.size(); ++i)
+        if (out[i].hit() && (best[i] < 0 || out[i].words[0] < best[i])) best[i] = out[i].words[0];
+    }
+    for (float b : best) hits += b >= 0;
+    benchmark::DoNotOptimize(hits);
+  }
+  const double images = static_cast<double>(state.iterations());
+  using C = benchmark::Counter;
+  state.counters["s/image"] = C(images, C::kIsRate | C::kInvert);
+  state.counters["s/scene"] = C(images * static_cast<double>(rays.size()), C::kIsRate | C::kInvert);
+  state.counters["s/quad"] = C(images * static_cast<double>(rays.size() * quads), C::kIsRate | C::kInvert);
+  state.counters["fpga_s/quad"] = row.fpga_quad;
+  state.counters["fpga_s/scene"] = row.fpga_scene;
+  state.counters["fpga_s/image"] = row.fpga_image;
+  state.counters["py_s/quad"] = row.py_quad;
+  state.counters["py_s/scene"] = row.py_scene;
+  state.counters["py_s/image"] = row.py_image;
+  // board per image / model per image
+  state.counters["x_board"] = C(images * row.fpga_image, C::kIsRate);
+  state.SetLabel(std::to_string(row.quads) + " quadrics, " + qc::batch_target());
+}
+BENCHMARK(BM_Table1)->DenseRange(0, 5)->Unit(benchmark::kMicrosecond);
 
 // One image, as the paper's host: each ray against each batch of <= 50
 // quadrics, keeping the nearest hit over batches.
