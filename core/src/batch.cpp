@@ -36,6 +36,9 @@
 #define HWY_TARGET_INCLUDE "batch.cpp"
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
 #include "hwy/highway.h"
+#if HWY_ARCH_X86
+#include <xmmintrin.h>  // _mm_getcsr, _mm_setcsr
+#endif
 
 HWY_BEFORE_NAMESPACE();
 namespace quadcheck::core::batch_simd {
@@ -166,14 +169,54 @@ HWY_INLINE void Scan(VF t, MF valid, int x, VF& best, VI& index) {
   index = hn::IfThenElse(hn::RebindMask(di, take), hn::Set(di, x), index);
 }
 
+// The listing after the loops, for each lane's winner (w: its ten loaded
+// coefficients; t: t_final): the hit point, the half gradient by the rows of
+// kGradientRows, calcInvSqRoot under the profile's read, the normal; words
+// 0-6 to out[w * stride] (word 7, the index, is the caller's). Values only:
+// a lane with any NaN among these words had a NaN somewhere on the way
+// (every intermediate reaches a word through operations that keep a NaN),
+// and only then can the profile's NaN encoding matter: the caller redoes
+// such lanes with core::evaluate.
+template <bool kFtz>
+HWY_INLINE void Hit(VF t, const RayV& r, const VF* w, int lp64, std::uint32_t beyond, float* out,
+                    std::size_t stride) {
+  using O = VOps<kFtz>;
+  const DF d;
+  const hn::RebindToUnsigned<DF> du;
+  const VF pox = O::add(r.px, O::mul(t, r.dx));
+  const VF poy = O::add(r.py, O::mul(t, r.dy));
+  const VF poz = O::add(r.pz, O::mul(t, r.dz));
+  VF n[3];
+  for (std::size_t row = 0; row < 3; ++row) {
+    const auto& m = layout::kGradientRows[row];
+    n[row] = O::add(O::add(O::add(O::mul(w[m[0]], pox), O::mul(w[m[1]], poy)), O::mul(w[m[2]], poz)), w[m[3]]);
+  }
+  const VF norm2 = O::add(O::add(O::mul(n[0], n[0]), O::mul(n[1], n[1])), O::mul(n[2], n[2]));
+  // invsqrt_estimate_bits: magic - ((F >> 1) | top), top = F's sign bit (int32) or beyond's bit 0 (lp64)
+  const auto f = hn::BitCast(du, norm2);
+  const auto top = lp64 ? hn::Set(du, (beyond & 1u) << 31) : hn::And(f, hn::Set(du, kSignBit));
+  const VF y0 = hn::BitCast(d, hn::Sub(hn::Set(du, kInvSqrtMagic), hn::Or(hn::ShiftRight<1>(f), top)));
+  const VF t1 = O::mul(O::mul(norm2, hn::Set(d, 0.5F)), y0);
+  const VF t2 = O::mul(t1, y0);
+  const VF mod = O::mul(y0, O::sub(hn::Set(d, 1.5F), t2));
+  hn::StoreU(t, d, out);
+  hn::StoreU(pox, d, out + stride);
+  hn::StoreU(poy, d, out + 2 * stride);
+  hn::StoreU(poz, d, out + 3 * stride);
+  hn::StoreU(O::mul(n[0], mod), d, out + 4 * stride);
+  hn::StoreU(O::mul(n[1], mod), d, out + 5 * stride);
+  hn::StoreU(O::mul(n[2], mod), d, out + 6 * stride);
+}
+
 // Shared scene. `scene`: per quadric 16 floats (the 10 loaded coefficients,
 // then 2b 2c 2d 2f 2g 2i); `chost`: C per quadric for the shared origin, or
 // null. `ray`: six arrays (px py pz dx dy dz, loaded), `count` a multiple of
-// the lane count.
+// the lane count. Ray r's index to idx_out[r], its hit words 0-6 to
+// words_out[k * stride + r].
 template <bool kFtz, bool kHoistC>
 HWY_INLINE void SharedImpl(const float* scene, const float* chost, int n, const float* const* ray,
-                           std::size_t count, float below_f, float above_f, std::int32_t* idx_out,
-                           float* t_out) {
+                           std::size_t count, float below_f, float above_f, int lp64, std::uint32_t beyond,
+                           std::int32_t* idx_out, float* words_out, std::size_t stride) {
   const DF d;
   const DI di;
   const std::size_t L = hn::Lanes(d);
@@ -194,28 +237,36 @@ HWY_INLINE void SharedImpl(const float* scene, const float* chost, int n, const 
       const VF c = kHoistC ? hn::Set(d, chost[x]) : hn::Zero(d);
       Scan(Candidate<kFtz, kHoistC>(q, r, c, below, above), all, x, best, index);
     }
-    hn::StoreU(best, d, t_out + r0);
     hn::StoreU(index, di, idx_out + r0);
+    if (hn::AllTrue(di, hn::Lt(index, hn::Zero(di)))) continue;
+    const VI at = hn::ShiftLeft<4>(hn::Max(index, hn::Zero(di)));  // 16 floats per quadric
+    VF w[10];
+    for (int k = 0; k < 10; ++k) w[k] = hn::GatherIndex(d, scene + k, at);
+    Hit<kFtz>(best, r, w, lp64, beyond, words_out + r0, stride);
   }
 }
 
 void Shared(const float* scene, const float* chost, int n, const float* const* ray, std::size_t count,
-            int ftz, float below, float above, std::int32_t* idx_out, float* t_out) {
+            int ftz, float below, float above, int lp64, std::uint32_t beyond, std::int32_t* idx_out,
+            float* words_out, std::size_t stride) {
   if (ftz) {
-    if (chost) return SharedImpl<true, true>(scene, chost, n, ray, count, below, above, idx_out, t_out);
-    return SharedImpl<true, false>(scene, chost, n, ray, count, below, above, idx_out, t_out);
+    if (chost)
+      return SharedImpl<true, true>(scene, chost, n, ray, count, below, above, lp64, beyond, idx_out, words_out, stride);
+    return SharedImpl<true, false>(scene, chost, n, ray, count, below, above, lp64, beyond, idx_out, words_out, stride);
   }
-  if (chost) return SharedImpl<false, true>(scene, chost, n, ray, count, below, above, idx_out, t_out);
-  return SharedImpl<false, false>(scene, chost, n, ray, count, below, above, idx_out, t_out);
+  if (chost)
+    return SharedImpl<false, true>(scene, chost, n, ray, count, below, above, lp64, beyond, idx_out, words_out, stride);
+  return SharedImpl<false, false>(scene, chost, n, ray, count, below, above, lp64, beyond, idx_out, words_out, stride);
 }
 
 // Calls with quadrics of their own. `stage`: for quadric x and coefficient k
 // the lanes' values at stage[(x * 10 + k) * L + l] (loaded; 0 beyond a
 // lane's count), `ray`: six arrays of L, `nq`: each lane's num_quads, `n`
-// the largest. Returns nothing; writes L entries of idx_out and t_out.
+// the largest. Writes L entries of idx_out and words 0-6 to words_out[k * L + l].
 template <bool kFtz>
 HWY_INLINE void StagedImpl(const float* stage, const float* ray, const std::int32_t* nq, int n,
-                           float below_f, float above_f, std::int32_t* idx_out, float* t_out) {
+                           float below_f, float above_f, int lp64, std::uint32_t beyond,
+                           std::int32_t* idx_out, float* words_out) {
   const DF d;
   const DI di;
   const std::size_t L = hn::Lanes(d);
@@ -243,14 +294,20 @@ HWY_INLINE void StagedImpl(const float* stage, const float* ray, const std::int3
     const MF valid = hn::RebindMask(d, hn::Lt(hn::Set(di, x), counts));
     Scan(Candidate<kFtz, false>(q, r, hn::Zero(d), below, above), valid, x, best, index);
   }
-  hn::StoreU(best, d, t_out);
   hn::StoreU(index, di, idx_out);
+  if (hn::AllTrue(di, hn::Lt(index, hn::Zero(di)))) return;
+  // stage[(x * 10 + k) * L + l]
+  const VI at = hn::Add(hn::Mul(hn::Max(index, hn::Zero(di)), hn::Set(di, static_cast<int>(10 * L))),
+                        hn::Iota(di, 0));
+  VF w[10];
+  for (std::size_t k = 0; k < 10; ++k) w[k] = hn::GatherIndex(d, stage + k * L, at);
+  Hit<kFtz>(best, r, w, lp64, beyond, words_out, L);
 }
 
 void Staged(const float* stage, const float* ray, const std::int32_t* nq, int n, int ftz, float below,
-            float above, std::int32_t* idx_out, float* t_out) {
-  if (ftz) return StagedImpl<true>(stage, ray, nq, n, below, above, idx_out, t_out);
-  return StagedImpl<false>(stage, ray, nq, n, below, above, idx_out, t_out);
+            float above, int lp64, std::uint32_t beyond, std::int32_t* idx_out, float* words_out) {
+  if (ftz) return StagedImpl<true>(stage, ray, nq, n, below, above, lp64, beyond, idx_out, words_out);
+  return StagedImpl<false>(stage, ray, nq, n, below, above, lp64, beyond, idx_out, words_out);
 }
 
 static_assert(hn::MaxLanes(DF()) <= 16, "batch.cpp pads to 16 lanes");
@@ -287,20 +344,33 @@ bool status_ok(std::int32_t num_quads, std::size_t coeffs) {
          coeffs >= static_cast<std::size_t>(num_quads) * layout::kCoeffsPerQuad;
 }
 
-// The words of a call whose first loop left `index` and `t` (the scan's
-// winner). The scalar model, run on the winner alone, must select it with
-// the same t: anything else is a fault of the SIMD code, never hidden.
-Output finish(const KernelInput& in, std::int32_t index, float t, const Profile& prof) {
+// The words of a call whose first loop left `index`; `w(k)` is the SIMD
+// code's word k (0-6) of the hit. Without a NaN among them they are the
+// words (values do not depend on the NaN encoding); with one, the scalar
+// model, run on the winner alone, gives the words with the profile's NaN
+// encoding; it must select the winner with the same t: anything else is a
+// fault of the SIMD code, never hidden.
+template <typename W>
+Output finish(const KernelInput& in, std::int32_t index, const W& w, const Profile& prof) {
   if (index < 0) {
     Output o{in.out_init, Status::kOk};
     o.words[layout::kOutT] = -1.0F;  // buff[0] = -1
     return o;
   }
+  Output o{{}, Status::kOk};
+  bool nan = false;
+  for (std::size_t k = 0; k < layout::kOutIndex; ++k) {
+    o.words[k] = w(k);
+    nan |= is_nan(o.words[k]);
+  }
+  o.words[layout::kOutIndex] = static_cast<float>(index);  // A::from_int(success_index)
+  if (!nan) return o;
+  const float t = o.words[layout::kOutT];
   KernelInput one = in;
   one.num_quads = 1;
   one.coeffs = in.coeffs.subspan(static_cast<std::size_t>(index) * layout::kCoeffsPerQuad,
                                  layout::kCoeffsPerQuad);
-  Output o = evaluate(one, prof);
+  o = evaluate(one, prof);
   if (!o.hit() || bits(o.words[layout::kOutT]) != bits(t))
     throw std::logic_error("quadcheck batch core: a SIMD lane disagrees with the scalar model");
   o.words[layout::kOutIndex] = static_cast<float>(index);  // A::from_int(success_index)
@@ -309,12 +379,52 @@ Output finish(const KernelInput& in, std::int32_t index, float t, const Profile&
 
 struct Scratch {
   std::vector<float> ray[6];
-  std::vector<float> scene, chost, t, stage, lane_ray;
+  std::vector<float> scene, chost, words, stage, lane_ray;
   std::vector<std::int32_t> index, nq;
 };
 Scratch& scratch() {
   thread_local Scratch s;
   return s;
+}
+
+// Under FTZ: `run(0)` runs the SIMD code without flushing, with the CPU's
+// denormal-operand and underflow flags cleared; if it raised neither, and
+// `final_subnormal()` (the hit words: results that are stored, never an
+// operand) is false, no operand or result was subnormal, so flushing would
+// have changed nothing and the words are the FTZ words. Otherwise, or where
+// the flags cannot be read, `run(1)` redoes it flushing every operation.
+// The SIMD code runs behind an indirect call (the dispatch), so no float
+// operation of it can move across the flag reads. Returns whether run(1) ran.
+template <typename Run, typename Final>
+bool ftz_checked(bool ftz, const Run& run, const Final& final_subnormal) {
+  if (!ftz) {
+    run(0);
+    return false;
+  }
+#if HWY_ARCH_X86
+  constexpr unsigned kFlags = 0x3F, kDenormal = 0x02, kUnderflow = 0x10, kDazFtz = 0x8040;
+  const unsigned saved = _mm_getcsr();
+  if ((saved & kDazFtz) == 0) {
+    _mm_setcsr(saved & ~kFlags);
+    run(0);
+    const unsigned raised = _mm_getcsr() & (kDenormal | kUnderflow);
+    _mm_setcsr(saved);
+    if (!raised && !final_subnormal()) return false;
+  }
+#endif
+  run(1);
+  return true;
+}
+
+// Whether a hit lane's words 4-6 (the normal: products stored, never used
+// again) hold a subnormal; words 0-3 are operands of later operations.
+bool any_subnormal_word(const float* words, std::size_t stride, const std::int32_t* index, std::size_t m) {
+  for (std::size_t i = 0; i < m; ++i) {
+    if (index[i] < 0) continue;
+    for (std::size_t k = 4; k < 7; ++k)
+      if (is_subnormal(words[k * stride + i])) return true;
+  }
+  return false;
 }
 
 bool same_origin(const Ray& a, const Ray& b) {
@@ -356,20 +466,33 @@ void rays_impl(const Words8& out_init, std::int32_t num_quads, std::span<const f
       if (hoist) sc.chost[x] = quadratic<A>(q, rays[0]).C;
     }
   });
-  sc.t.resize(padded);
+  sc.words.resize(layout::kOutIndex * padded);
   sc.index.resize(padded);
   const float* ray_ptr[6];
   for (std::size_t k = 0; k < 6; ++k) ray_ptr[k] = sc.ray[k].data();
-  HWY_DYNAMIC_DISPATCH(batch_simd::Shared)
-  (sc.scene.data(), hoist ? sc.chost.data() : nullptr, static_cast<int>(n), ray_ptr, padded,
-   prof.sub == Subnormals::kFlushToZero ? 1 : 0, below_threshold(prof.eps), kEpsilonAsFloat,
-   sc.index.data(), sc.t.data());
-  for (std::size_t i = 0; i < count; ++i)
-    out[i] = finish(KernelInput{out_init, rays[i], num_quads, coeffs}, sc.index[i], sc.t[i], prof);
+  const float* chost = hoist ? sc.chost.data() : nullptr;
+  const bool ftz = prof.sub == Subnormals::kFlushToZero;
   if (stats) {
     stats->tests += count * n;
     if (hoist) stats->hoisted += count * n;
   }
+  // Chunks of 64 rays, so that a subnormal sends only its chunk to the flushing code.
+  constexpr std::size_t kChunk = 64;
+  for (std::size_t r0 = 0; r0 < padded; r0 += kChunk) {
+    const std::size_t m = std::min(kChunk, padded - r0);
+    const float* rp[6];
+    for (std::size_t k = 0; k < 6; ++k) rp[k] = ray_ptr[k] + r0;
+    float* words = sc.words.data() + r0;
+    const bool flushed = ftz_checked(ftz, [&](int flush) {
+      HWY_DYNAMIC_DISPATCH(batch_simd::Shared)
+      (sc.scene.data(), chost, static_cast<int>(n), rp, m, flush, below_threshold(prof.eps), kEpsilonAsFloat,
+       prof.read == InvSqrtRead::kLp64 ? 1 : 0, prof.beyond, sc.index.data() + r0, words, padded);
+    }, [&] { return any_subnormal_word(words, padded, sc.index.data() + r0, m); });
+    if (stats && flushed) stats->flushed += m;
+  }
+  for (std::size_t i = 0; i < count; ++i)
+    out[i] = finish(KernelInput{out_init, rays[i], num_quads, coeffs}, sc.index[i],
+                    [&](std::size_t k) { return sc.words[k * padded + i]; }, prof);
 }
 
 // Calls with quadrics of their own (every one status_ok), lane by lane.
@@ -379,7 +502,7 @@ void staged_impl(std::span<const KernelInput* const> in, const Profile& prof, Ou
   sc.stage.resize(layout::kMaxQuads * layout::kCoeffsPerQuad * L);
   sc.lane_ray.resize(6 * L);
   sc.nq.resize(L);
-  sc.t.resize(L);
+  sc.words.resize(layout::kOutIndex * L);
   sc.index.resize(L);
   with_arith(prof, [&]<typename A0>() {
     using A = typename A0::ValueOnly;
@@ -403,10 +526,13 @@ void staged_impl(std::span<const KernelInput* const> in, const Profile& prof, Ou
             sc.stage[(static_cast<std::size_t>(x) * layout::kCoeffsPerQuad + j) * L + l] =
                 x < sc.nq[l] ? A::load(k.coeffs[static_cast<std::size_t>(x) * layout::kCoeffsPerQuad + j]) : 0.0F;
       }
-      HWY_DYNAMIC_DISPATCH(batch_simd::Staged)
-      (sc.stage.data(), sc.lane_ray.data(), sc.nq.data(), n, prof.sub == Subnormals::kFlushToZero ? 1 : 0,
-       below_threshold(prof.eps), kEpsilonAsFloat, sc.index.data(), sc.t.data());
-      for (std::size_t l = 0; l < L && c0 + l < in.size(); ++l) *out[c0 + l] = finish(*in[c0 + l], sc.index[l], sc.t[l], prof);
+      ftz_checked(prof.sub == Subnormals::kFlushToZero, [&](int flush) {
+        HWY_DYNAMIC_DISPATCH(batch_simd::Staged)
+        (sc.stage.data(), sc.lane_ray.data(), sc.nq.data(), n, flush, below_threshold(prof.eps), kEpsilonAsFloat,
+         prof.read == InvSqrtRead::kLp64 ? 1 : 0, prof.beyond, sc.index.data(), sc.words.data());
+      }, [&] { return any_subnormal_word(sc.words.data(), L, sc.index.data(), L); });
+      for (std::size_t l = 0; l < L && c0 + l < in.size(); ++l)
+        *out[c0 + l] = finish(*in[c0 + l], sc.index[l], [&](std::size_t k) { return sc.words[k * L + l]; }, prof);
     }
   });
 }

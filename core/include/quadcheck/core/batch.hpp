@@ -37,11 +37,13 @@ struct BatchOptions {
   bool hoist = true;  // compute C once per shared origin (camera images)
 };
 
-// What a batch call did, for the bench: ray-quadric tests asked for, and
-// how many of them ran with C hoisted.
+// What a batch call did, for the bench: ray-quadric tests asked for, how
+// many of them ran with C hoisted, and under FTZ how many rays (in chunks of
+// 64) met a subnormal and ran the flushing code (batch.cpp, ftz_checked).
 struct BatchStats {
   std::uint64_t tests = 0;
   std::uint64_t hoisted = 0;
+  std::uint64_t flushed = 0;
 };
 
 // One scene, many rays: out[i] = evaluate({out_init, rays[i], num_quads,
