@@ -168,3 +168,27 @@ TEST_F(Targets, EpsilonEdgeOfTheFarRoot) {
   }
   EXPECT_GT(hits, 0u);
 }
+
+// A hit whose normal is NaN: the unit sphere at (0, 0, 0) scaled by 1e21,
+// seen from (0, 0, -5) along (0, 0, 1e-5): t = 4e5, the half gradient
+// (0, 0, -1e21), its squared norm overflows, 0 * -inf. The NaN's encoding is
+// the profile's (0x7FC00000 under nan=canonical, not the host's).
+TEST_F(Targets, NanNormalTakesTheProfilesEncoding) {
+  const float s = 1e21F;
+  const std::vector<float> c{s, 0, 0, 0, s, 0, 0, s, 0, -s};
+  std::vector<qc::KernelInput> in(6, qc::KernelInput{{}, {{0, 0, -5}, {0, 0, 1e-5F}}, 1, c});
+  std::vector<std::string> ids(in.size(), "nan-normal");
+  std::vector<qc::Output> out(in.size());
+  for (auto t : qc::batch_targets()) {
+    qc::force_batch_target(t);
+    for (const auto& p : profile_corners()) {
+      const qc::Output want = qc::evaluate(in[0], p);
+      ASSERT_TRUE(want.hit());
+      ASSERT_TRUE(qc::is_nan(want.words[4]));
+      qc::evaluate_batch(in, p, out);  // shared
+      EXPECT_EQ(compare(in, out, p, ids, "nan-normal shared"), 0u);
+      qc::evaluate_batch({in.data(), 1}, p, {out.data(), 1});  // staged
+      EXPECT_EQ(compare({in[0]}, {out[0]}, p, ids, "nan-normal staged"), 0u);
+    }
+  }
+}
