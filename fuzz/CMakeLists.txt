@@ -12,6 +12,7 @@ quadcheck_add_fuzzer(kernel_diff fuzz_kernel_diff.cpp
                      LIBS quadcheck::core quadcheck::vectors quadcheck::listing_int32 quadcheck::listing_lp64)
 quadcheck_add_fuzzer(oracle_judge fuzz_oracle_judge.cpp LIBS ${_fuzz_oracle} quadcheck::vectors quadcheck::core)
 quadcheck_add_fuzzer(profile_spec fuzz_profile_spec.cpp LIBS quadcheck::core)
+quadcheck_add_fuzzer(batch_diff fuzz_batch_diff.cpp LIBS quadcheck::core_batch quadcheck::vectors)
 
 # The generator of the seed corpora (a tool, not a test; built on request):
 #   cmake --build build/<dir> --target fuzz_make_corpus

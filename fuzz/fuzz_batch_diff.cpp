@@ -1,0 +1,105 @@
+// fuzz/fuzz_batch_diff.cpp - the batch core (core/batch.hpp) against the
+// scalar model, word for word.
+//
+// Feeds: one byte choosing an extra profile (fuzz_input.hpp's pick_profile,
+// which may read a 32-bit `beyond`), one kernel input decoded by
+// fuzz_input.hpp (raw bit patterns or the structure-aware builder, up to 50
+// quadrics), then one byte per extra ray: further rays from the same origin
+// through the same quadrics, directions stepped by that many ulps.
+//
+// Asserts (abort on failure), on every SIMD target compiled in and supported
+// here, under the 24 profile corners (read int32 | lp64 with an even and an
+// odd word beyond, sub, nan, eps) and the extra profile:
+//  * evaluate_batch on the call alone (the staged path) == core::evaluate;
+//  * evaluate_batch on the call and its extra rays (a run sharing a scene:
+//    evaluate_rays, C hoisted for the one origin) == core::evaluate of each;
+//  * evaluate_rays without hoisting == the same.
+// Seeds (corpus/batch_diff/): the kernel_diff seeds, each behind one
+// profile byte (0-7: the five presets and the three kinds of variant).
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "fuzz_input.hpp"
+#include "quadcheck/core/batch.hpp"
+
+namespace {
+
+namespace qf = quadcheck::fuzz;
+namespace core = quadcheck::core;
+
+constexpr const char* kTarget = "fuzz_batch_diff";
+
+std::string show(const core::Output& o) {
+  std::string s = core::status_name(o.status);
+  char b[12];
+  for (float x : o.words) {
+    std::snprintf(b, sizeof b, " %08X", static_cast<unsigned>(core::bits(x)));
+    s += b;
+  }
+  return s;
+}
+
+std::vector<core::Profile> profiles(const core::Profile& extra) {
+  std::vector<core::Profile> ps{extra};
+  for (int r = 0; r < 3; ++r)
+    for (int sub = 0; sub < 2; ++sub)
+      for (int nan = 0; nan < 2; ++nan)
+        for (int eps = 0; eps < 2; ++eps) {
+          core::Profile p;
+          p.read = r == 0 ? core::InvSqrtRead::kInt32 : core::InvSqrtRead::kLp64;
+          p.beyond = r == 2 ? 1u : 0u;
+          p.sub = sub ? core::Subnormals::kFlushToZero : core::Subnormals::kIeee;
+          p.nan = nan ? core::NanMode::kCanonical : core::NanMode::kX86;
+          p.eps = eps ? core::EpsCompare::kFloat : core::EpsCompare::kDouble;
+          ps.push_back(p);
+        }
+  return ps;
+}
+
+void expect(const char* what, const core::Profile& p, const quadcheck::vectors::Vector& v, std::size_t ray,
+            const core::Output& want, const core::Output& got) {
+  if (show(want) != show(got))
+    qf::fail(kTarget, std::string(what) + " under " + core::to_spec(p) + " on " + core::batch_target() +
+                          ", ray " + std::to_string(ray) + "\n  scalar" + show(want) + "\n  batch " + show(got) +
+                          "\n  vector " + qf::describe(v));
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  qf::Bytes in(data, size);
+  const core::Profile extra = qf::pick_profile(in);
+  const quadcheck::vectors::Vector v = qf::build_vector(in, core::layout::kMaxQuads);
+  const core::KernelInput call = v.input();
+
+  std::vector<core::KernelInput> run{call};
+  for (int k = 0; k < 20 && in.left() > 0; ++k) {
+    core::KernelInput c = call;
+    const int step = in.s8();
+    for (auto& x : c.ray.direction) x = qf::ulps_away(x, step * (k + 1));
+    run.push_back(c);
+  }
+  std::vector<core::Ray> rays;
+  for (const auto& c : run) rays.push_back(c.ray);
+
+  std::vector<core::Output> got(run.size()), plain(run.size());
+  for (const auto target : core::batch_targets()) {
+    core::force_batch_target(target);
+    for (const auto& p : profiles(extra)) {
+      std::vector<core::Output> want;
+      for (const auto& c : run) want.push_back(core::evaluate(c, p));
+      core::evaluate_batch({&call, 1}, p, {got.data(), 1});
+      expect("staged", p, v, 0, want[0], got[0]);
+      core::evaluate_batch(run, p, got);
+      core::evaluate_rays(call.out_init, call.num_quads, call.coeffs, rays, p, plain, core::BatchOptions{false});
+      for (std::size_t i = 0; i < run.size(); ++i) {
+        expect("batch", p, v, i, want[i], got[i]);
+        expect("rays, not hoisted", p, v, i, want[i], plain[i]);
+      }
+    }
+  }
+  core::force_batch_target(0);
+  return 0;
+}
