@@ -13,6 +13,7 @@
 
 #include "commands.hpp"
 #include "progress.hpp"
+#include "quadcheck/core/batch.hpp"
 #include "quadcheck/core/kernel.hpp"
 #include "quadcheck/core/profile.hpp"
 #include "quadcheck/oracle/oracle.hpp"
@@ -81,13 +82,20 @@ struct EvalArgs {
   std::string out;
   std::string backend = "core";
   std::string profile = std::string(core::default_profile().name);
+  std::string engine = "batch";  // core backend: batch (SIMD) or scalar; the words are the same
+  unsigned threads = 1;
 };
+
+// Vectors evaluated per block by the batch core.
+constexpr std::size_t kBlock = 8192;
 
 int run_eval(const EvalArgs& a) {
   const Backend* be = find_backend(a.backend);
   if (!be) throw std::runtime_error("quadcheck eval: unknown backend \"" + a.backend + "\"");
   const auto prof = core::parse_profile(a.profile);
   if (!prof) throw std::runtime_error("quadcheck eval: bad --profile \"" + a.profile + "\" (see --help)");
+  if (a.engine != "batch" && a.engine != "scalar")
+    throw std::runtime_error("quadcheck eval: unknown --engine \"" + a.engine + "\" (batch or scalar)");
   BackendSetup setup{*prof, core::profile_name(*prof)};
   const EvalFn eval = be->make(setup);
 
@@ -110,13 +118,41 @@ int run_eval(const EvalArgs& a) {
   qv::Result r;
   r.backend = a.backend;
   r.profile = be->uses_profile ? setup.profile_name : "";
+  auto report = [&] {
+    const auto size = reader.file_size();
+    progress.update(writer.count(),
+                    size ? static_cast<double>(reader.bytes_read()) / static_cast<double>(size) : -1.0);
+  };
+  if (a.backend == "core" && a.engine == "batch") {
+    // Blocks of vectors through the batch core (core/batch.hpp), on --threads.
+    std::vector<qv::Vector> block;
+    std::vector<core::KernelInput> in;
+    std::vector<core::Output> out;
+    bool more = true;
+    while (more) {
+      block.clear();
+      while (block.size() < kBlock && (more = reader.next(v))) block.push_back(std::move(v));
+      in.clear();
+      for (const auto& b : block) in.push_back(b.input());
+      out.resize(in.size());
+      core::evaluate_batch(in, *prof, out, a.threads);
+      for (std::size_t i = 0; i < block.size(); ++i) {
+        r.id = block[i].id;
+        r.words = out[i].words;
+        r.status = out[i].status;
+        writer.write(r);
+      }
+      report();
+    }
+    progress.finish();
+    writer.commit();
+    return kExitOk;
+  }
   while (reader.next(v)) {
     r.id = v.id;
     eval(v, r);
     writer.write(r);
-    const auto size = reader.file_size();
-    progress.update(writer.count(),
-                    size ? static_cast<double>(reader.bytes_read()) / static_cast<double>(size) : -1.0);
+    report();
   }
   progress.finish();
   writer.commit();
@@ -144,6 +180,15 @@ void register_eval(CLI::App& app) {
                   "Core profile: a preset name, a preset followed by overrides, or overrides alone, "
                   "e.g. hw-ftz | intended,sub=ftz | read=lp64,beyond=0x1. Keys: read=int32|lp64, "
                   "beyond=N, sub=ieee|ftz, nan=x86|canonical, eps=double|float")
+      ->capture_default_str();
+  cmd->add_option("--engine", args->engine,
+                  "Core backend only: batch (the SIMD batch core, core/batch.hpp) or scalar "
+                  "(core::evaluate, one vector at a time); the result files are byte-identical")
+      ->capture_default_str();
+  cmd->add_option("--threads,-j", args->threads,
+                  "Core backend, batch engine: threads evaluating each block of vectors; the result "
+                  "file does not depend on it")
+      ->check(CLI::Range(1u, 256u))
       ->capture_default_str();
   cmd->footer("Backends:" + backends + "\nProfile presets (the first is the default):" + presets +
               "\nExit status 0 when every vector was evaluated; 2 on bad input (one line FILE:LINE: what) "
