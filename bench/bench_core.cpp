@@ -112,7 +112,7 @@ void BM_Listing50(benchmark::State& state) {
 }
 BENCHMARK(BM_Listing50);
 
-void batch50(benchmark::State& state, const char* profile_name, bool hoist) {
+void batch50(benchmark::State& state, const char* profile_name, bool hoist, bool ftz_flags = true) {
   const qc::Profile prof = *qc::find_preset(profile_name);
   const auto coeffs = scene(50, 1);
   const auto rays = camera(20, 20);
@@ -120,7 +120,7 @@ void batch50(benchmark::State& state, const char* profile_name, bool hoist) {
   std::uint64_t hits = 0;
   qc::BatchStats st;
   for (auto _ : state) {
-    qc::evaluate_rays({}, 50, coeffs, rays, prof, out, qc::BatchOptions{hoist}, &st);
+    qc::evaluate_rays({}, 50, coeffs, rays, prof, out, qc::BatchOptions{hoist, ftz_flags}, &st);
     for (const auto& o : out) hits += o.hit();
     benchmark::DoNotOptimize(out.data());
   }
@@ -129,6 +129,9 @@ void batch50(benchmark::State& state, const char* profile_name, bool hoist) {
   state.counters["hit_frac"] =
       static_cast<double>(hits) / (static_cast<double>(state.iterations()) * static_cast<double>(rays.size()));
   state.counters["hoisted"] = st.tests ? static_cast<double>(st.hoisted) / static_cast<double>(st.tests) : 0.0;
+  // share of rays that ran the flushing code (FTZ profiles)
+  state.counters["flushed"] = static_cast<double>(st.flushed) /
+                              (static_cast<double>(state.iterations()) * static_cast<double>(rays.size()));
   state.SetLabel(qc::batch_target());
 }
 void BM_Batch50(benchmark::State& state, const char* profile_name) { batch50(state, profile_name, true); }
@@ -138,6 +141,9 @@ BENCHMARK_CAPTURE(BM_Batch50, hw_ftz, "hw-ftz");
 void BM_Batch50NoHoist(benchmark::State& state, const char* profile_name) { batch50(state, profile_name, false); }
 BENCHMARK_CAPTURE(BM_Batch50NoHoist, intended, "intended");
 BENCHMARK_CAPTURE(BM_Batch50NoHoist, hw_ftz, "hw-ftz");
+// FTZ without the flags' shortcut: every operation flushed, as in a scene full of subnormals.
+void BM_Batch50Flushing(benchmark::State& state, const char* profile_name) { batch50(state, profile_name, true, false); }
+BENCHMARK_CAPTURE(BM_Batch50Flushing, hw_ftz, "hw-ftz");
 
 // Every ray its own call with quadrics of its own: call i gets one of 7
 // seeded scenes (seed 1 + i % 7), so neighbouring calls never share a scene

@@ -396,7 +396,7 @@ Scratch& scratch() {
 // The SIMD code runs behind an indirect call (the dispatch), so no float
 // operation of it can move across the flag reads. Returns whether run(1) ran.
 template <typename Run, typename Final>
-bool ftz_checked(bool ftz, const Run& run, const Final& final_subnormal) {
+bool ftz_checked(bool ftz, bool use_flags, const Run& run, const Final& final_subnormal) {
   if (!ftz) {
     run(0);
     return false;
@@ -404,7 +404,7 @@ bool ftz_checked(bool ftz, const Run& run, const Final& final_subnormal) {
 #if HWY_ARCH_X86
   constexpr unsigned kFlags = 0x3F, kDenormal = 0x02, kUnderflow = 0x10, kDazFtz = 0x8040;
   const unsigned saved = _mm_getcsr();
-  if ((saved & kDazFtz) == 0) {
+  if (use_flags && (saved & kDazFtz) == 0) {
     _mm_setcsr(saved & ~kFlags);
     run(0);
     const unsigned raised = _mm_getcsr() & (kDenormal | kUnderflow);
@@ -483,7 +483,7 @@ void rays_impl(const Words8& out_init, std::int32_t num_quads, std::span<const f
     const float* rp[6];
     for (std::size_t k = 0; k < 6; ++k) rp[k] = ray_ptr[k] + r0;
     float* words = sc.words.data() + r0;
-    const bool flushed = ftz_checked(ftz, [&](int flush) {
+    const bool flushed = ftz_checked(ftz, opt.ftz_flags, [&](int flush) {
       HWY_DYNAMIC_DISPATCH(batch_simd::Shared)
       (sc.scene.data(), chost, static_cast<int>(n), rp, m, flush, below_threshold(prof.eps), kEpsilonAsFloat,
        prof.read == InvSqrtRead::kLp64 ? 1 : 0, prof.beyond, sc.index.data() + r0, words, padded);
@@ -526,7 +526,7 @@ void staged_impl(std::span<const KernelInput* const> in, const Profile& prof, Ou
             sc.stage[(static_cast<std::size_t>(x) * layout::kCoeffsPerQuad + j) * L + l] =
                 x < sc.nq[l] ? A::load(k.coeffs[static_cast<std::size_t>(x) * layout::kCoeffsPerQuad + j]) : 0.0F;
       }
-      ftz_checked(prof.sub == Subnormals::kFlushToZero, [&](int flush) {
+      ftz_checked(prof.sub == Subnormals::kFlushToZero, true, [&](int flush) {
         HWY_DYNAMIC_DISPATCH(batch_simd::Staged)
         (sc.stage.data(), sc.lane_ray.data(), sc.nq.data(), n, flush, below_threshold(prof.eps), kEpsilonAsFloat,
          prof.read == InvSqrtRead::kLp64 ? 1 : 0, prof.beyond, sc.index.data(), sc.words.data());

@@ -20,7 +20,11 @@
 //  - hoisting: when every ray of a call shares its origin (a camera image),
 //    C of each quadric, which depends only on the origin, is computed once
 //    for the image, by core::quadratic itself, instead of once per ray;
-//  - skipping: none yet (see docs/core-model.md).
+//  - FTZ: the SIMD code runs without flushing while the CPU's denormal and
+//    underflow flags prove that no operand or result was subnormal (then
+//    flushing changes nothing), else it redoes the chunk flushing every
+//    operation (batch.cpp, ftz_checked);
+//  - skipping of quadrics by a certified bound: not implemented.
 #pragma once
 
 #include <cstddef>
@@ -34,7 +38,8 @@
 namespace quadcheck::core {
 
 struct BatchOptions {
-  bool hoist = true;  // compute C once per shared origin (camera images)
+  bool hoist = true;     // compute C once per shared origin (camera images)
+  bool ftz_flags = true; // FTZ: skip the flushing where the CPU's flags prove no subnormal arose
 };
 
 // What a batch call did, for the bench: ray-quadric tests asked for, how
