@@ -7,6 +7,7 @@ packages=(
   clang-14 libclang-rt-14-dev llvm-14        # fuzz preset: libFuzzer, sanitizers
   libgtest-dev libgmock-dev                  # unit tests (GoogleTest)
   libbenchmark-dev                           # bench/ (Google Benchmark)
+  libhwy-dev                                 # core/ batch model (Highway SIMD, runtime dispatch)
   librapidcheck-dev                          # proptests/ (RapidCheck)
   libboost-dev libgmp-dev libmpfr-dev        # oracle/ (Boost.Multiprecision)
   libglm-dev                                 # core/ vector types
