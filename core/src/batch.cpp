@@ -92,14 +92,14 @@ HWY_INLINE RayV MakeRay(VF px, VF py, VF pz, VF dx, VF dy, VF dz) {
 
 template <bool kFtz>
 HWY_INLINE Quad Doubled(Quad q) {
-  using O = VOps<kFtz>;
   const VF two = hn::Set(DF(), 2.0F);
-  q.tb = O::mul(two, q.b);
-  q.tc = O::mul(two, q.c);
-  q.td = O::mul(two, q.d);
-  q.tf = O::mul(two, q.f);
-  q.tg = O::mul(two, q.g);
-  q.ti = O::mul(two, q.i);
+  // 2 times a loaded (flushed) coefficient is never subnormal: no flush.
+  q.tb = hn::Mul(two, q.b);
+  q.tc = hn::Mul(two, q.c);
+  q.td = hn::Mul(two, q.d);
+  q.tf = hn::Mul(two, q.f);
+  q.tg = hn::Mul(two, q.g);
+  q.ti = hn::Mul(two, q.i);
   return q;
 }
 
@@ -129,7 +129,9 @@ HWY_INLINE VF Candidate(const Quad& q, const RayV& r, VF c_given, VF below, VF a
   s = O::add(s, O::mul(q.g, r.dy));
   s = O::add(s, O::mul(hpz, r.dz));
   s = O::add(s, O::mul(q.i, r.dz));
-  const VF B = O::mul(two, s);
+  // 2*s, 2*A, 4*A of a flushed value (0, normal, inf or NaN) and the sqrt of
+  // a flushed disc are never subnormal: their flush would change nothing.
+  const VF B = hn::Mul(two, s);
 
   VF C;
   if constexpr (kHoistC) {
@@ -148,10 +150,10 @@ HWY_INLINE VF Candidate(const Quad& q, const RayV& r, VF c_given, VF below, VF a
   }
 
   const MF a_zero = hn::Eq(A, zero);
-  const VF disc = O::sub(O::mul(B, B), O::mul(O::mul(four, A), C));
+  const VF disc = O::sub(O::mul(B, B), O::mul(hn::Mul(four, A), C));
   const MF skip1 = hn::Or(a_zero, hn::Lt(disc, zero));
-  const VF ds = O::sqrt(disc);
-  const VF two_a = O::mul(two, A);
+  const VF ds = hn::Sqrt(disc);
+  const VF two_a = hn::Mul(two, A);
   const VF minus_b = hn::Xor(B, hn::SignBit(d));
   const VF t0 = O::div(O::sub(minus_b, ds), two_a);
   const VF t1 = O::div(O::add(minus_b, ds), two_a);
