@@ -12,6 +12,7 @@ packages=(
   libglm-dev                                 # core/ vector types
   libcli11-dev                               # cli/ (CLI11)
   nlohmann-json3-dev                         # vectors/ (JSON Lines)
+  python3                                    # hw/ tests (hw/pynq, compare.py); configure fails without it
 )
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi

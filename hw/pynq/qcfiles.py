@@ -34,7 +34,11 @@ QUAD_BASE = 14       # word 14 + 10 q + k: coefficient k of quadric q
 BUFFER_WORDS = QUAD_BASE + MAX_QUADS * COEFFS_PER_QUAD  # 514, the m_axi depth
 MINUS_ONE = 0xBF800000  # -1.0f, word 0 on a miss
 
-STATUSES = ("ok", "num_quads_negative", "num_quads_above_50", "coefficients_missing")
+STATUSES = ("ok", "num_quads_negative", "num_quads_above_50", "coefficients_missing",
+            "board_timeout", "board_not_idle")
+# The statuses of a vector the board driver could not run (docs/vector-format.md):
+# words are its out_init, not a measurement.
+BOARD_FAILURES = ("board_timeout", "board_not_idle")
 
 
 class InputError(Exception):
@@ -413,15 +417,44 @@ def buffer_words(v):
 # ---- Results ------------------------------------------------------------------
 
 class Result:
-    __slots__ = ("id", "words", "status", "backend", "profile", "line")
+    __slots__ = ("id", "words", "status", "backend", "profile", "line", "extra")
 
-    def __init__(self, id, words, status, backend, profile, line=0):
+    def __init__(self, id, words, status, backend, profile, line=0, extra=()):
         self.id = id
         self.words = words
         self.status = status
         self.backend = backend
         self.profile = profile
         self.line = line
+        self.extra = extra  # (key, int) pairs written after the decoded fields
+
+
+def _result_of(path, ln, obj):
+    if "quadcheck" in obj:
+        raise InputError(path, ln, 'a provenance header ("quadcheck") is allowed only on line 1')
+    i = obj.get("id")
+    if not isinstance(i, str) or not i:
+        raise InputError(path, ln, '"id" must be a non-empty string' if "id" in obj else 'missing key "id"')
+    for key in ("id", "words", "status", "backend", "profile"):
+        if key not in obj:
+            raise InputError(path, ln, 'missing key "%s"' % key)
+    words = obj["words"]
+    if not isinstance(words, list) or len(words) != OUT_WORDS:
+        raise InputError(path, ln, '"words" must be an array of %d bit-pattern strings' % OUT_WORDS)
+    ws = []
+    for k, x in enumerate(words):
+        u = parse_bits(x)
+        if u is None:
+            raise InputError(path, ln, '"words"[%d]: need "0x" and exactly 8 hex digits, got %s'
+                             % (k, x if isinstance(x, str) else _kind(x)))
+        ws.append(u)
+    if obj["status"] not in STATUSES:
+        raise InputError(path, ln, '"status" must be one of %s' % ", ".join(STATUSES))
+    if not isinstance(obj["backend"], str) or not obj["backend"]:
+        raise InputError(path, ln, '"backend" must be a non-empty string')
+    if not isinstance(obj["profile"], str):
+        raise InputError(path, ln, '"profile" must be a string')
+    return Result(obj["id"], ws, obj["status"], obj["backend"], obj["profile"], ln)
 
 
 def read_results(path):
@@ -430,26 +463,7 @@ def read_results(path):
     header = [None]
     out = []
     for ln, obj in _records(path, "results", header):
-        for key in ("id", "words", "status", "backend", "profile"):
-            if key not in obj:
-                raise InputError(path, ln, 'missing key "%s"' % key)
-        words = obj["words"]
-        if not isinstance(words, list) or len(words) != OUT_WORDS:
-            raise InputError(path, ln, '"words" must be an array of %d bit-pattern strings' % OUT_WORDS)
-        ws = []
-        for k, x in enumerate(words):
-            u = parse_bits(x)
-            if u is None:
-                raise InputError(path, ln, '"words"[%d]: need "0x" and exactly 8 hex digits, got %s'
-                                 % (k, x if isinstance(x, str) else _kind(x)))
-            ws.append(u)
-        if obj["status"] not in STATUSES:
-            raise InputError(path, ln, '"status" must be one of %s' % ", ".join(STATUSES))
-        if not isinstance(obj["backend"], str) or not obj["backend"]:
-            raise InputError(path, ln, '"backend" must be a non-empty string')
-        if not isinstance(obj["profile"], str):
-            raise InputError(path, ln, '"profile" must be a string')
-        out.append(Result(obj["id"], ws, obj["status"], obj["backend"], obj["profile"], ln))
+        out.append(_result_of(path, ln, obj))
     return header[0], out
 
 
@@ -476,7 +490,9 @@ def result_line(r):
             index = str(int(v))
         else:
             index = "null"
-    parts.append(',"index":%s}' % index)
+    parts.append(',"index":%s' % index)
+    parts.extend(',%s:%d' % (_json_str(k), v) for k, v in r.extra)
+    parts.append("}")
     return "".join(parts)
 
 
@@ -488,6 +504,25 @@ def iso8601_now():
     return time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime(t))
 
 
+def header_line(generator, seed, params):
+    """The provenance header of a result file (no newline)."""
+    header = {"quadcheck": {"kind": "results", "generator": generator, "seed": seed,
+                            "tool_version": "hw/pynq", "date": iso8601_now(), "params": params}}
+    return json.dumps(header, separators=(",", ":"), ensure_ascii=False)
+
+
+def parse_result_text(path, ln, text):
+    """One result line (text) of file `path` at line `ln` -> Result; raises
+    InputError. The checks of read_results, for a file read line by line."""
+    try:
+        obj = _loads(text)
+    except (ValueError, _Syntax) as e:
+        raise InputError(path, ln, "malformed JSON: %s" % e)
+    if not isinstance(obj, dict):
+        raise InputError(path, ln, "a record must be a JSON object, got %s" % _kind(obj))
+    return _result_of(path, ln, obj)
+
+
 class ResultWriter:
     """Writes PATH.tmp.<pid> and renames it to PATH on commit(); close()
     without commit() removes the temporary file, leaving PATH untouched."""
@@ -497,9 +532,7 @@ class ResultWriter:
         self.tmp = "%s.tmp.%d" % (path, os.getpid())
         self.count = 0
         self._f = open(self.tmp, "w", encoding="utf-8", newline="\n")
-        header = {"quadcheck": {"kind": "results", "generator": generator, "seed": seed,
-                                "tool_version": "hw/pynq", "date": iso8601_now(), "params": params}}
-        self._f.write(json.dumps(header, separators=(",", ":"), ensure_ascii=False) + "\n")
+        self._f.write(header_line(generator, seed, params) + "\n")
 
     def write(self, r):
         self._f.write(result_line(r) + "\n")

@@ -18,15 +18,19 @@ Environment (set by hw/tests/CMakeLists.txt; tests needing them are skipped
 when absent): QUADCHECK (the quadcheck executable), QUADCHECK_TB_LP64.
 """
 
+import hashlib
 import io
 import json
 import os
 import shutil
+import signal
 import struct
 import subprocess
 import sys
 import tempfile
+import time
 import types
+import xml.etree.ElementTree as ElementTree
 import unittest
 import zlib
 from contextlib import redirect_stderr, redirect_stdout
@@ -42,6 +46,41 @@ WORDS = 514
 
 # ---- The fake pynq ------------------------------------------------------------
 
+FIXTURE_HWH = os.path.join(HERE, "testdata", "dma_master_test.hwh")
+
+
+def hwh_offsets(path, ip="dma_master_test_0"):
+    """{register name: (offset, size)} of `ip` in a .hwh, read here with
+    ElementTree (not with the driver's reader): the fake IP's register map."""
+    root = ElementTree.parse(path).getroot()
+    mod = [m for m in root.iter("MODULE") if m.get("INSTANCE") == ip][0]
+    out = {}
+    for r in mod.iter("REGISTER"):
+        p = {e.get("NAME"): e.get("VALUE") for e in r.findall("PROPERTY")}
+        out[r.get("NAME")] = (int(p["ADDRESS_OFFSET"], 0), int(p["SIZE"], 0))
+    return out
+
+
+def hwh_variant(src, dst, changes):
+    """Copies the fixture .hwh, with {register: new ADDRESS_OFFSET or SIZE
+    (name, value)} changes, or None to drop the register."""
+    tree = ElementTree.parse(src)
+    for mod in tree.getroot().iter("MODULE"):
+        regs = mod.find("ADDRESSBLOCKS/ADDRESSBLOCK/REGISTERS")
+        if regs is None:
+            continue
+        for r in list(regs):
+            c = changes.get(r.get("NAME"), ())
+            if c is None:
+                regs.remove(r)
+                continue
+            for prop, value in c:
+                for e in r.findall("PROPERTY"):
+                    if e.get("NAME") == prop:
+                        e.set("VALUE", value)
+    tree.write(dst, encoding="UTF-8", xml_declaration=True)
+
+
 class FakeBuffer(bytearray):
     """pynq.allocate's buffer: the host view is the bytearray itself; device
     memory is separate and only meets it at sync_to_device/sync_from_device."""
@@ -54,6 +93,9 @@ class FakeBuffer(bytearray):
         self.freed = False
 
     def sync_to_device(self):
+        self.board.syncs += 1
+        if self.board.syncs in self.board.sync_fail_at:
+            raise RuntimeError("DMA cache flush failed (injected)")
         self.device[:] = self
         self.board.log.append(("sync_to_device",))
 
@@ -66,18 +108,28 @@ class FakeBuffer(bytearray):
 
 
 class FakeIP:
-    CTRL, ARR_LO, ARR_HI, NUM_QUADS = 0x00, 0x10, 0x14, 0x1C
+    """The HLS control protocol behind the register map of a .hwh (offsets by
+    register name: CTRL, arr_1/arr_2 or a 32-bit arr, num_quads)."""
 
-    def __init__(self, board, compute, latency=3):
+    def __init__(self, board, compute, regmap, latency=3):
         self.board = board
         self.compute = compute
         self.latency = latency  # control-register reads until done; None: never
-        self.regs = {self.ARR_LO: 0, self.ARR_HI: 0, self.NUM_QUADS: 0}
+        self.CTRL = regmap["CTRL"][0]
+        if "arr_1" in regmap:
+            self.ARR_LO, self.ARR_HI = regmap["arr_1"][0], regmap["arr_2"][0]
+        else:
+            self.ARR_LO, self.ARR_HI = regmap["arr"][0], None
+        self.NUM_QUADS = regmap["num_quads"][0]
+        self.regs = {o: 0 for o in (self.ARR_LO, self.ARR_HI, self.NUM_QUADS) if o is not None}
+        self.starts = []  # (num_quads as int32, 514 input words) per start
+        self.violations = []
+        self.reset()
+
+    def reset(self):
         self.busy = False
         self.done = False
         self.left = 0
-        self.starts = []  # (num_quads as int32, 514 input words) per start
-        self.violations = []
         self.pending = None
 
     def write(self, offset, value):
@@ -97,7 +149,8 @@ class FakeIP:
         self.regs[offset] = value
 
     def _start(self):
-        addr = self.regs[self.ARR_LO] | (self.regs[self.ARR_HI] << 32)
+        hi = self.regs[self.ARR_HI] if self.ARR_HI is not None else 0
+        addr = self.regs[self.ARR_LO] | (hi << 32)
         buf = self.board.by_address.get(addr)
         if buf is None:
             self.violations.append("start with arr = 0x%X, not an allocated buffer" % addr)
@@ -105,12 +158,15 @@ class FakeIP:
         n = self.regs[self.NUM_QUADS]
         n = n - (1 << 32) if n & 0x80000000 else n
         words = list(struct.unpack("<%dI" % WORDS, bytes(buf.device[:4 * WORDS])))
+        k = len(self.starts)
         self.starts.append((n, words))
+        if k in self.board.on_start:
+            self.board.on_start[k]()
         out = self.compute(words, n)
         self.pending = (buf, out)
         self.busy = True
         self.done = False
-        self.left = self.latency
+        self.left = None if k in self.board.hang_at else self.latency
 
     def read(self, offset):
         if offset != self.CTRL:
@@ -131,24 +187,41 @@ class FakeIP:
 
 
 class FakeBoard:
-    """Builds a fake `pynq` module around one IP."""
+    """Builds a fake `pynq` module around one IP whose register map is read
+    from a .hwh (the fixture by default). Faults: `hang_at` (start indices at
+    which the IP never finishes), `stuck` (busy when the overlay first loads),
+    `sync_fail_at` (1-based sync_to_device calls that raise), `on_start`
+    ({start index: callable}), `load_fails`, `alloc_fails`."""
 
-    def __init__(self, compute, latency=3, ip_name="dma_master_test_0"):
+    def __init__(self, compute, latency=3, ip_name="dma_master_test_0", hwh=FIXTURE_HWH, hang_at=(),
+                 stuck=False, sync_fail_at=(), on_start=None, load_fails=False, alloc_fails=False):
         self.log = []
         self.by_address = {}
         self.buffers = []
         self.overlays = []
-        self.ip = FakeIP(self, compute, latency)
+        self.hang_at = set(hang_at)
+        self.sync_fail_at = set(sync_fail_at)
+        self.syncs = 0
+        self.on_start = dict(on_start or {})
+        self.ip = FakeIP(self, compute, hwh_offsets(hwh), latency)
+        if stuck:
+            self.ip.busy, self.ip.left = True, None
         board = self
 
         class Overlay:
             def __init__(self, path):
+                if load_fails:
+                    raise RuntimeError("Bitstream download failed (injected)")
+                if board.overlays:  # reprogramming the PL resets the IP
+                    board.ip.reset()
                 board.overlays.append(path)
                 setattr(self, ip_name, board.ip)
                 self.ip_dict = {ip_name: {}}
 
         def allocate(shape, dtype="u4", **kw):
             assert dtype in ("u4", "uint32"), dtype
+            if alloc_fails:
+                raise MemoryError("CMA exhausted (injected)")
             n = shape[0] if isinstance(shape, tuple) else shape
             addr = 0x1F000000 + 0x10000 * len(board.buffers)  # a 32-bit PS address
             b = FakeBuffer(4 * n, addr, board)
@@ -159,13 +232,27 @@ class FakeBoard:
         self.module = types.ModuleType("pynq")
         self.module.Overlay = Overlay
         self.module.allocate = allocate
+        self.module.__version__ = "0.0-fake"
+
+    def patch_clock(self):
+        """time.monotonic_ns advances 1000 ns per call: board times (and so
+        the result files) are reproducible."""
+        self._saved_clock = time.monotonic_ns
+        t = [0]
+
+        def clock():
+            t[0] += 1000
+            return t[0]
+        time.monotonic_ns = clock
 
     def __enter__(self):
         self._saved = sys.modules.get("pynq")
         sys.modules["pynq"] = self.module
+        self.patch_clock()
         return self
 
     def __exit__(self, *exc):
+        time.monotonic_ns = self._saved_clock
         if self._saved is None:
             sys.modules.pop("pynq", None)
         else:
@@ -284,10 +371,40 @@ class Base(unittest.TestCase):
 # ---- run_board ------------------------------------------------------------------
 
 class RunBoardTest(Base):
+    def setUp(self):
+        super().setUp()
+        self.bit = self.path("x.bit")
+        with open(self.bit, "wb") as f:
+            f.write(b"not a bitstream: the fake overlay never reads it\n")
+        shutil.copy(FIXTURE_HWH, self.path("x.hwh"))
+        os.environ["SOURCE_DATE_EPOCH"] = "1700000000"
+        os.environ["BOARD"] = "Pynq-Z2"
+
     def run_main(self, board, vin, rout, *extra):
         with board, Quiet() as q:
-            rc = run_board.main(["--overlay", "x.bit", "--in", vin, "--out", rout] + list(extra))
+            rc = run_board.main(["--overlay", self.bit, "--in", vin, "--out", rout] + list(extra))
         return rc, q
+
+    def write_text(self, name, text):
+        with open(self.path(name), "w") as f:
+            f.write(text)
+
+    def one_line(self, q, *needles):
+        err = q.err.getvalue()
+        last = err.splitlines()[-1] if err else ""
+        self.assertNotIn("Traceback", err)
+        for n in needles:
+            self.assertIn(n, last, err)
+        return last
+
+    def clean_run(self, *extra):
+        """The uninterrupted run's result file (bytes) on a healthy board."""
+        vin, rout = self.path("v.jsonl"), self.path("clean.jsonl")
+        write_vectors(vin, handwritten_vectors())
+        rc, q = self.run_main(FakeBoard(stand_in), vin, rout, *extra)
+        self.assertEqual(rc, 0, q.err.getvalue())
+        with open(rout, "rb") as f:
+            return vin, f.read()
 
     def test_layout_registers_and_result_file(self):
         rows = handwritten_vectors()
@@ -297,7 +414,7 @@ class RunBoardTest(Base):
         rc, q = self.run_main(board, vin, rout)
         self.assertEqual(rc, 0, q.err.getvalue())
         self.assertEqual(board.ip.violations, [])
-        self.assertEqual(board.overlays, ["x.bit"])
+        self.assertEqual(board.overlays, [self.bit])
         self.assertIn("run_board: 6/6 vectors", q.err.getvalue())  # progress on stderr
         self.assertEqual(q.out.getvalue(), "")
 
@@ -344,6 +461,14 @@ class RunBoardTest(Base):
         self.assertEqual(head["seed"], 42)
         self.assertEqual(head["params"]["backend"], "board")
         self.assertEqual(head["params"]["registers"], {"ctrl": 0, "arr_lo": 16, "arr_hi": 20, "num_quads": 28})
+        # provenance: the bitstream's and the vector file's digests, PYNQ, board, date
+        with open(self.bit, "rb") as f:
+            self.assertEqual(head["params"]["bitstream_sha256"], hashlib.sha256(f.read()).hexdigest())
+        with open(vin, "rb") as f:
+            self.assertEqual(head["params"]["input_sha256"], hashlib.sha256(f.read()).hexdigest())
+        self.assertEqual(head["params"]["pynq_version"], "0.0-fake")
+        self.assertEqual(head["params"]["board"], "Pynq-Z2")
+        self.assertEqual(head["date"], "2023-11-14T22:13:20Z")
         recs = lines[1:]
         self.assertEqual([r["id"] for r in recs], [json.loads(t)["id"] for t, _, _ in rows])
         for rec, (text, n, buf_exp) in zip(recs, rows):
@@ -361,6 +486,12 @@ class RunBoardTest(Base):
             # a signalling NaN with payload stays in words, "nan" in the decoded form
             if buf_exp is not None:
                 self.assertEqual(rec["point"][2], "nan")
+                # board time: the whole call, and the IP's run inside it (the
+                # fake clock ticks 1 us per reading)
+                self.assertGreater(rec["ip_ns"], 0)
+                self.assertGreater(rec["board_ns"], rec["ip_ns"])
+            else:
+                self.assertNotIn("board_ns", rec)
         self.no_temp_files()
 
         # Readable by the comparison; equal to itself, different from a copy
@@ -371,44 +502,315 @@ class RunBoardTest(Base):
     def test_result_file_is_accepted_by_quadcheck_judge(self):
         qc = os.environ.get("QUADCHECK")
         if not qc:
-            self.skipTest("QUADCHECK not set")
+            self.fail("QUADCHECK is not set (hw/tests/CMakeLists.txt sets it under ctest)")
         rows = handwritten_vectors()
         vin, rout = self.path("v.jsonl"), self.path("r.jsonl")
         write_vectors(vin, rows)
-        rc, q = self.run_main(FakeBoard(stand_in), vin, rout)
-        self.assertEqual(rc, 0, q.err.getvalue())
+        # with a board failure recorded: quadcheck's reader knows the status
+        rc, q = self.run_main(FakeBoard(stand_in, hang_at={1}), vin, rout, "--timeout", "0.001")
+        self.assertEqual(rc, 1, q.err.getvalue())
+        self.assertEqual(read_json_lines(rout)[2]["status"], "board_timeout")
         p = subprocess.run([qc, "judge", "--in", vin, "--results", rout, "--out", self.path("j.jsonl"),
                             "--threads", "1"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
         self.assertEqual(p.returncode, 0, p.stderr.decode())
         self.assertEqual(len(read_json_lines(self.path("j.jsonl"))), len(rows) + 1)
 
-    def test_timeout_is_a_board_error_and_leaves_no_file(self):
-        vin, rout = self.path("v.jsonl"), self.path("r.jsonl")
-        write_vectors(vin, handwritten_vectors())
-        rc, q = self.run_main(FakeBoard(stand_in, latency=None), vin, rout, "--timeout", "0.05")
+    # ---- board failures, one vector at a time ----------------------------------
+
+    def test_hang_at_vector_k_is_recorded_and_the_ip_reset(self):
+        vin, clean = self.clean_run()
+        rout = self.path("r.jsonl")
+        board = FakeBoard(stand_in, hang_at={2})  # the third start never finishes
+        rc, q = self.run_main(board, vin, rout, "--timeout", "0.01")
         self.assertEqual(rc, 1)
-        self.assertIn("did not finish within 0.05 s", q.err.getvalue())
-        self.assertFalse(os.path.exists(rout))
+        self.one_line(q, "1 board_timeout on the board", "the gate fails them")
+        self.assertIn("did not finish within 0.01 s", q.err.getvalue())
+        self.assertEqual(board.overlays, [self.bit, self.bit], "one reset: the overlay reloaded")
+        got = read_json_lines(rout)
+        want = [json.loads(t) for t in clean.decode().splitlines()]
+        self.assertEqual(len(got), len(want))
+        # vector 3 (ran third: "zero") is recorded as board_timeout with out_init
+        # as its words; every other line is the clean run's
+        self.assertEqual(got[3]["id"], "zero")
+        self.assertEqual(got[3]["status"], "board_timeout")
+        self.assertEqual(got[3]["words"], ["0x7FC00001"] * 8)
+        self.assertNotIn("board_ns", got[3])
+        for k in (1, 2, 4, 5, 6):
+            self.assertEqual(got[k], want[k], k)
+        self.assertEqual(got[0]["quadcheck"]["params"]["timeout_s"], 0.01)
+        self.assertEqual(board.ip.violations, [])
+        # the reader of the format accepts the status
+        _, results = qcfiles.read_results(rout)
+        self.assertEqual(results[2].status, "board_timeout")
         self.no_temp_files()
 
-    def test_not_idle_is_a_board_error(self):
-        board = FakeBoard(stand_in)
-        board.ip.busy = True
-        board.ip.left = None
-        buf = board.module.allocate((WORDS,))
-        k = run_board.DmaMasterTest(board.ip, buf)
-        with self.assertRaises(run_board.BoardError):
-            k.run([0] * WORDS, 1)
+    def test_resets_run_out(self):
+        vin, clean = self.clean_run()
+        rout = self.path("r.jsonl")
+        board = FakeBoard(stand_in, hang_at=set(range(100)))
+        rc, q = self.run_main(board, vin, rout, "--timeout", "0.001", "--max-resets", "2")
+        self.assertEqual(rc, 1)
+        self.one_line(q, "failed again after 2 resets", "r.jsonl.partial keeps every finished vector",
+                      "--resume")
+        self.assertFalse(os.path.exists(rout))
+        part = read_json_lines(rout + ".partial")
+        self.assertEqual([r["status"] for r in part[1:]], ["board_timeout"] * 3)
+        self.assertEqual(len(board.overlays), 3)
+        # resumed on a healthy board: the recorded failures stay, the rest runs
+        rc, q = self.run_main(FakeBoard(stand_in), vin, rout, "--resume")
+        self.assertEqual(rc, 0, q.err.getvalue())
+        got = read_json_lines(rout)
+        want = [json.loads(t) for t in clean.decode().splitlines()]
+        self.assertEqual([r["status"] for r in got[1:4]], ["board_timeout"] * 3)
+        self.assertEqual(got[4:], want[4:])
 
-    def test_missing_ip(self):
+    def test_not_idle_is_recorded_and_the_ip_reset(self):
+        vin, clean = self.clean_run()
+        rout = self.path("r.jsonl")
+        board = FakeBoard(stand_in, stuck=True)  # busy when the overlay first loads
+        rc, q = self.run_main(board, vin, rout)
+        self.assertEqual(rc, 1)
+        self.one_line(q, "1 board_not_idle on the board")
+        got = read_json_lines(rout)
+        want = [json.loads(t) for t in clean.decode().splitlines()]
+        self.assertEqual(got[1]["status"], "board_not_idle")
+        self.assertEqual(got[2:], want[2:])
+        self.assertEqual(len(board.overlays), 2)
+        # never started while busy
+        self.assertEqual(board.ip.violations, [])
+
+    def test_failed_sync_stops_then_resume_gives_the_uninterrupted_file(self):
+        vin, clean = self.clean_run()
+        rout = self.path("r.jsonl")
+        rc, q = self.run_main(FakeBoard(stand_in, sync_fail_at={3}), vin, rout)
+        self.assertEqual(rc, 1)
+        self.one_line(q, "sync_to_device failed: RuntimeError: DMA cache flush failed", "--resume")
+        self.assertFalse(os.path.exists(rout))
+        self.assertEqual(len(read_json_lines(rout + ".partial")), 3)  # header + 2: only the vector in flight lost
+        # a new run without --resume refuses to overwrite the partial file
+        rc, q = self.run_main(FakeBoard(stand_in), vin, rout)
+        self.assertEqual(rc, 2)
+        self.one_line(q, "r.jsonl.partial:0: a run was interrupted here")
+        rc, q = self.run_main(FakeBoard(stand_in), vin, rout, "--resume")
+        self.assertEqual(rc, 0, q.err.getvalue())
+        self.assertIn("resuming", q.err.getvalue())
+        with open(rout, "rb") as f:
+            self.assertEqual(f.read(), clean)
+        self.no_temp_files()
+
+    # ---- register map -------------------------------------------------------------
+
+    def test_wrong_offsets_are_one_line_naming_both(self):
+        # an IP built with 32-bit m_axi addresses: arr is one 32-bit register,
+        # num_quads moves to 0x18 (the fake IP decodes writes by this map)
+        hwh_variant(FIXTURE_HWH, self.path("x.hwh"),
+                    {"arr_1": [("SIZE", "32")], "arr_2": None, "num_quads": [("ADDRESS_OFFSET", "24")]})
+        doc = ElementTree.parse(self.path("x.hwh"))
+        for r in doc.getroot().iter("REGISTER"):
+            if r.get("NAME") == "arr_1":
+                r.set("NAME", "arr")
+        doc.write(self.path("x.hwh"), encoding="UTF-8", xml_declaration=True)
         vin, rout = self.path("v.jsonl"), self.path("r.jsonl")
         write_vectors(vin, handwritten_vectors())
-        rc, q = self.run_main(FakeBoard(stand_in, ip_name="other_ip"), vin, rout)
-        self.assertEqual(rc, 1)
-        self.assertIn("no IP named dma_master_test_0", q.err.getvalue())
-        self.assertFalse(os.path.exists(rout))
+        board = FakeBoard(stand_in, hwh=self.path("x.hwh"))
+        rc, q = self.run_main(board, vin, rout)
+        self.assertEqual(rc, 2)
+        self.assertEqual(q.err.getvalue().count("\n"), 1, q.err.getvalue())
+        self.one_line(q, "x.hwh:0: register map of dma_master_test_0", "arr_hi at absent, expected 0x14",
+                      "num_quads at 0x18, expected 0x1C")
+        self.assertEqual(board.overlays, [], "checked before the overlay is loaded")
+        self.assertFalse(os.path.exists(rout) or os.path.exists(rout + ".partial"))
+        # the override flags name the map; then it runs, and the IP got every
+        # argument at the offsets of its own map
+        rc, q = self.run_main(board, vin, rout, "--reg-arr-hi", "none", "--reg-num-quads", "0x18")
+        self.assertEqual(rc, 0, q.err.getvalue())
+        self.assertEqual(board.ip.violations, [])
+        self.assertEqual([n for n, _ in board.ip.starts], [1, 1, 0, -3, 50])
+        self.assertNotIn(0x14, [e[1] for e in board.log if e[0] == "w"])
+        # a wrong override is caught the same way
+        rc, q = self.run_main(FakeBoard(stand_in), vin, self.path("r2.jsonl"), "--reg-num-quads", "0x20")
+        self.assertEqual(rc, 2)
+        self.one_line(q, "num_quads at 0x18, expected 0x20")
 
-    def test_register_offsets_can_be_overridden(self):
+    def test_hwh_problems(self):
+        vin, rout = self.path("v.jsonl"), self.path("r.jsonl")
+        write_vectors(vin, handwritten_vectors())
+        for name, action, needle in [
+            ("missing", lambda: os.remove(self.path("x.hwh")), "x.hwh:0: cannot open"),
+            ("not-xml", lambda: self.write_text("x.hwh", "<EDKSYSTEM><MODULES>\n"),
+             "x.hwh:2: not a hardware handoff file"),
+            ("no-ip", lambda: hwh_variant(FIXTURE_HWH, self.path("x.hwh"), {}), "no IP named other_0"),
+        ]:
+            with self.subTest(name):
+                shutil.copy(FIXTURE_HWH, self.path("x.hwh"))
+                action()
+                extra = ["--ip", "other_0"] if name == "no-ip" else []
+                board = FakeBoard(stand_in)
+                rc, q = self.run_main(board, vin, rout, *extra)
+                self.assertEqual(rc, 2)
+                self.assertEqual(q.err.getvalue().count("\n"), 1, q.err.getvalue())
+                self.one_line(q, needle)
+                self.assertEqual(board.overlays, [])
+
+    # ---- every other failure: one line, documented status ------------------------
+
+    def test_failures_are_one_line_with_their_status(self):
+        vin, rout = self.path("v.jsonl"), self.path("r.jsonl")
+        write_vectors(vin, handwritten_vectors())
+        cases = [
+            ("overlay-load", FakeBoard(stand_in, load_fails=True), [], 1,
+             "cannot load the overlay %s: RuntimeError: Bitstream download failed" % self.bit),
+            ("allocate", FakeBoard(stand_in, alloc_fails=True), [], 1, "cannot allocate the 514-word buffer"),
+            ("no-such-ip-object", FakeBoard(stand_in, ip_name="other_ip"), [], 1, "no IP named dma_master_test_0"),
+            ("missing-vectors", FakeBoard(stand_in), ["--in", self.path("nope.jsonl")], 2,
+             "nope.jsonl:0: cannot open"),
+            ("missing-bit", FakeBoard(stand_in), ["--overlay", self.path("nope.bit")], 2, "nope.bit:0: cannot open"),
+            ("unwritable", FakeBoard(stand_in), ["--out", self.path("no/such/dir/r.jsonl")], 2, "cannot write"),
+            ("bad-offset", FakeBoard(stand_in), ["--reg-num-quads", "0x1D"], 2, "not a word offset"),
+            ("bad-timeout", FakeBoard(stand_in), ["--timeout", "0"], 2, "--timeout must be > 0"),
+            ("resume-nothing", FakeBoard(stand_in), ["--resume"], 2, "r.jsonl.partial:0: cannot resume"),
+        ]
+        for name, board, extra, status, needle in cases:
+            with self.subTest(name):
+                with board, Quiet() as q:
+                    rc = run_board.main(["--overlay", self.bit, "--in", vin, "--out", rout] + extra)
+                self.assertEqual(rc, status, q.err.getvalue())
+                self.assertEqual(q.err.getvalue().count("\n"), 1, q.err.getvalue())
+                self.one_line(q, needle)
+                self.assertFalse(os.path.exists(rout) or os.path.exists(rout + ".partial"), name)
+        # no pynq module at all (not on the board)
+        saved = sys.modules.get("pynq")
+        sys.modules["pynq"] = None
+        try:
+            with Quiet() as q:
+                rc = run_board.main(["--overlay", self.bit, "--in", vin, "--out", rout])
+        finally:
+            if saved is None:
+                sys.modules.pop("pynq", None)
+            else:
+                sys.modules["pynq"] = saved
+        self.assertEqual(rc, 1)
+        self.one_line(q, "cannot import pynq")
+
+    # ---- resume --------------------------------------------------------------------
+
+    def partial_after(self, vin, rout, k):
+        """A partial file holding the first k results (a failed sync at k+1)."""
+        rc, q = self.run_main(FakeBoard(stand_in, sync_fail_at={k + 1}), vin, rout)
+        self.assertEqual(rc, 1, q.err.getvalue())
+        return rout + ".partial"
+
+    def test_torn_last_line_is_run_again(self):
+        vin, clean = self.clean_run()
+        rout = self.path("r.jsonl")
+        part = self.partial_after(vin, rout, 3)
+        with open(part, "ab") as f:
+            f.write(b'{"id":"fifty","words":["0x0000')  # a kill in the middle of a write
+        rc, q = self.run_main(FakeBoard(stand_in), vin, rout, "--resume")
+        self.assertEqual(rc, 0, q.err.getvalue())
+        self.assertIn("dropped a torn last line", q.err.getvalue())
+        with open(rout, "rb") as f:
+            self.assertEqual(f.read(), clean)
+        # a power cut can leave zeros instead of the last line's bytes
+        part = self.partial_after(vin, rout, 2)
+        with open(part, "ab") as f:
+            f.write(b"\0" * 300)
+        rc, q = self.run_main(FakeBoard(stand_in), vin, rout, "--resume")
+        self.assertEqual(rc, 0, q.err.getvalue())
+        with open(rout, "rb") as f:
+            self.assertEqual(f.read(), clean)
+
+    def test_resume_checks_the_partial_file_against_this_run(self):
+        vin, _ = self.clean_run()
+        rout = self.path("r.jsonl")
+        part = self.partial_after(vin, rout, 3)
+        with open(part) as f:
+            lines = f.read().splitlines()
+
+        def attempt(text, *extra):
+            with open(part, "w") as f:
+                f.write(text)
+            return self.run_main(FakeBoard(stand_in), vin, rout, "--resume", *extra)
+
+        good = "\n".join(lines) + "\n"
+        swapped = "\n".join([lines[0], lines[2], lines[1], lines[3]]) + "\n"
+        rc, q = attempt(swapped)
+        self.assertEqual(rc, 2)
+        self.one_line(q, 'r.jsonl.partial:2: result for "nan-payloads", but vector 1 of the vector file is "numbers"')
+        broken = "\n".join([lines[0], lines[1], "{not json", lines[3]]) + "\n"
+        rc, q = attempt(broken)
+        self.assertEqual(rc, 2)
+        self.one_line(q, "r.jsonl.partial:3: malformed JSON")
+        rc, q = attempt(good, "--backend", "board2")
+        self.assertEqual(rc, 2)
+        self.one_line(q, 'r.jsonl.partial:1: was run with backend "board", this run has "board2"')
+        rc, q = attempt(good, "--reg-arr-hi", "none")
+        self.assertEqual(rc, 2)  # the .hwh check comes first
+        with open(self.bit, "ab") as f:
+            f.write(b"another bitstream")
+        rc, q = attempt(good)
+        self.assertEqual(rc, 2)
+        self.one_line(q, "was run with bitstream_sha256")
+        with open(self.bit, "wb") as f:
+            f.write(b"not a bitstream: the fake overlay never reads it\n")
+        write_vectors(vin, handwritten_vectors()[:5])
+        rc, q = attempt(good)
+        self.assertEqual(rc, 2)
+        self.one_line(q, "was run with input_sha256")
+
+    # ---- kill and signals, in a child process ------------------------------------------
+
+    def child(self, vin, rout, fault, *extra):
+        """run_board.py in a child process, with a fake pynq module on its
+        path (FakeBoard, configured by FAKE_PYNQ) and a reproducible clock."""
+        fake = self.path("fake")
+        os.makedirs(fake, exist_ok=True)
+        with open(os.path.join(fake, "pynq.py"), "w") as f:
+            f.write(FAKE_PYNQ_MODULE)
+        env = dict(os.environ, PYTHONPATH=fake + os.pathsep + HERE, FAKE_PYNQ=json.dumps(fault),
+                   PYTHONDONTWRITEBYTECODE="1")
+        return subprocess.run([sys.executable, os.path.join(HERE, "run_board.py"), "--overlay", self.bit,
+                               "--in", vin, "--out", rout] + list(extra),
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env, timeout=60)
+
+    def test_kill_then_resume_gives_the_uninterrupted_file(self):
+        vin, clean = self.clean_run()
+        rout = self.path("r.jsonl")
+        # SIGKILL in the middle of the fourth start: nothing can be flushed
+        p = self.child(vin, rout, {"kill_at": 3, "signal": "SIGKILL"}, "--fsync-every", "0")
+        self.assertEqual(p.returncode, -signal.SIGKILL, p.stderr.decode())
+        self.assertFalse(os.path.exists(rout))
+        part = read_json_lines(rout + ".partial")
+        self.assertEqual(len(part), 1 + 3, "only the vector in flight is lost")
+        p = self.child(vin, rout, {}, "--resume")
+        self.assertEqual(p.returncode, 0, p.stderr.decode())
+        with open(rout, "rb") as f:
+            self.assertEqual(f.read(), clean)
+        self.no_temp_files()
+
+    def test_sigterm_while_the_ip_runs_then_resume(self):
+        vin, clean = self.clean_run("--timeout", "30")
+        rout = self.path("r.jsonl")
+        # SIGTERM arrives while the second start hangs (timeout far away)
+        p = self.child(vin, rout, {"kill_at": 1, "signal": "SIGTERM", "hang": True}, "--timeout", "30")
+        err = p.stderr.decode()
+        self.assertEqual(p.returncode, 1, err)
+        self.assertNotIn("Traceback", err)
+        self.assertIn("run_board: stopped by SIGTERM; %s.partial keeps every finished vector" % rout,
+                      err.splitlines()[-1])
+        self.assertEqual(len(read_json_lines(rout + ".partial")), 1 + 1)
+        p = self.child(vin, rout, {}, "--resume")
+        self.assertEqual(p.returncode, 0, p.stderr.decode())
+        with open(rout, "rb") as f:
+            self.assertEqual(f.read(), clean)
+
+    def test_ip_object_without_the_state_of_a_board(self):
+        # DmaMasterTest alone: not idle and override of the registers
+        board = FakeBoard(stand_in, stuck=True)
+        buf = board.module.allocate((WORDS,))
+        k = run_board.DmaMasterTest(board.ip, buf)
+        with self.assertRaises(run_board.NotIdle):
+            k.run([0] * WORDS, 1)
         board = FakeBoard(stand_in)
         buf = board.module.allocate((WORDS,))
         k = run_board.DmaMasterTest(board.ip, buf, regs={"arr_hi": None})
@@ -455,6 +857,8 @@ class RunBoardTest(Base):
                 self.assertEqual(board.overlays, [], "the overlay is not loaded for bad input")
         with Quiet() as q:
             self.assertEqual(run_board.main(["--in", "x"]), 2)
+        self.assertEqual(q.err.getvalue().count("\n"), 1, q.err.getvalue())
+        self.assertIn("--overlay", q.err.getvalue())
         self.no_temp_files()
 
     def test_numbers_round_to_nearest_binary32(self):
@@ -498,7 +902,7 @@ class EndToEndTest(Base):
     def test_board_path_equals_the_test_bench_bit_for_bit(self):
         tb, qc = os.environ.get("QUADCHECK_TB_LP64"), os.environ.get("QUADCHECK")
         if not tb or not qc:
-            self.skipTest("QUADCHECK_TB_LP64 and QUADCHECK not set")
+            self.fail("QUADCHECK_TB_LP64 and QUADCHECK are not set (hw/tests/CMakeLists.txt sets them under ctest)")
         gen = self.path("gen.jsonl")
         subprocess.run([qc, "gen", "--out", gen, "--family", "mixed", "--rays", "specials", "--count", "40",
                         "--quads-per-vector", "3", "--seed", "5"], check=True,
@@ -600,6 +1004,23 @@ class CompareTest(Base):
                 self.assertRegex(err, r"^%s:\d+: .+\n$" % path.replace(".", r"\."))
         self.assertEqual(self.run_compare(good)[0], 2)
 
+# The fake pynq module of the child-process tests (written to a temporary
+# directory as pynq.py). FAKE_PYNQ: {"kill_at": start index, "signal": name,
+# "hang": the start at kill_at never finishes}.
+FAKE_PYNQ_MODULE = """
+import json, os, signal
+import test_run_board as t
+_cfg = json.loads(os.environ.get("FAKE_PYNQ", "{}"))
+_on = {}
+if "kill_at" in _cfg:
+    _sig = getattr(signal, _cfg["signal"])
+    _on[_cfg["kill_at"]] = lambda: os.kill(os.getpid(), _sig)
+_board = t.FakeBoard(t.stand_in, on_start=_on, hang_at={_cfg["kill_at"]} if _cfg.get("hang") else ())
+_board.patch_clock()
+Overlay = _board.module.Overlay
+allocate = _board.module.allocate
+__version__ = _board.module.__version__
+"""
 
 if __name__ == "__main__":
     unittest.main()

@@ -15,8 +15,13 @@
 #                           a stand-in vitis_hls that runs the host test bench
 #
 # The comparison is hw/pynq/compare.py, so all but the bad-input test need
-# Python 3; without it they are not registered (a message says so).
-find_package(Python3 COMPONENTS Interpreter)
+# Python 3 (3.8 or newer, the PYNQ v2.7 image's): configure fails without it
+# (scripts/install-deps.sh installs python3), so no test drops out silently.
+find_package(Python3 3.8 COMPONENTS Interpreter)
+if(NOT Python3_Interpreter_FOUND)
+  message(FATAL_ERROR "hw/tests: no Python 3 interpreter (3.8+) found; the hw tests need one "
+    "(install python3: scripts/install-deps.sh), or configure with -DQUADCHECK_BUILD_TESTS=OFF")
+endif()
 
 set(_hw_work ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(_compare ${PROJECT_SOURCE_DIR}/hw/pynq/compare.py)

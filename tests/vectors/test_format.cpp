@@ -231,6 +231,22 @@ TEST(ResultLine, WordsRoundTripForEveryClass) {
   }
 }
 
+TEST(ResultLine, BoardStatusesRoundTrip) {
+  // The board driver's per-vector failures are statuses of the format.
+  for (const auto& [st, name] : {std::pair{core::Status::kBoardTimeout, "board_timeout"},
+                                 std::pair{core::Status::kBoardNotIdle, "board_not_idle"}}) {
+    qv::Result r;
+    r.id = "b";
+    r.status = st;
+    r.backend = "board";
+    const std::string line = qv::format_result_line(r);
+    EXPECT_NE(line.find(std::string(R"("status":")") + name + "\""), std::string::npos) << line;
+    qv::Result back;
+    qv::parse_result_line(line, back);
+    EXPECT_EQ(back.status, st);
+  }
+}
+
 TEST(ResultLine, DecodedFieldsAreIgnoredOnRead) {
   // The decoded fields contradict the words (and are not even well-typed):
   // only the words count.

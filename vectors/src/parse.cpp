@@ -389,7 +389,7 @@ LineError semantic(std::string m) { return {false, std::move(m)}; }
 
 std::optional<core::Status> status_from_name(std::string_view s) {
   for (auto st : {core::Status::kOk, core::Status::kCountNegative, core::Status::kCountTooLarge,
-                  core::Status::kCoeffsMissing})
+                  core::Status::kCoeffsMissing, core::Status::kBoardTimeout, core::Status::kBoardNotIdle})
     if (s == core::status_name(st)) return st;
   return std::nullopt;
 }

@@ -47,6 +47,11 @@ enum class Status : std::uint8_t {
   // Fewer than 10 * num_quads coefficients given: a caller error; nothing is
   // computed or read.
   kCoeffsMissing,
+  // Never produced by the model: a backend that could not run the vector
+  // (the board driver, hw/pynq/run_board.py). The words are the vector's
+  // out_init, not a measurement; a gate fails such a result.
+  kBoardTimeout,  // the IP did not finish within the driver's timeout
+  kBoardNotIdle,  // the IP was not idle when the vector was to start
 };
 
 constexpr const char* status_name(Status s) {
@@ -55,6 +60,8 @@ constexpr const char* status_name(Status s) {
     case Status::kCountNegative: return "num_quads_negative";
     case Status::kCountTooLarge: return "num_quads_above_50";
     case Status::kCoeffsMissing: return "coefficients_missing";
+    case Status::kBoardTimeout: return "board_timeout";
+    case Status::kBoardNotIdle: return "board_not_idle";
   }
   return "?";
 }
