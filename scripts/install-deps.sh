@@ -13,6 +13,7 @@ packages=(
   libcli11-dev                               # cli/ (CLI11)
   nlohmann-json3-dev                         # vectors/ (JSON Lines)
   python3                                    # hw/ tests (hw/pynq, compare.py); configure fails without it
+  tcl                                        # hw/ tests: tclsh runs csim.tcl in the vitis_hls stand-in
 )
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
