@@ -356,6 +356,13 @@ class Quiet:
 class Base(unittest.TestCase):
     def setUp(self):
         self.dir = tempfile.mkdtemp(prefix="qc_run_board_")
+        # an overlay: a .bit (never read by the fake) with the fixture .hwh beside it
+        self.bit = self.path("x.bit")
+        with open(self.bit, "wb") as f:
+            f.write(b"not a bitstream: the fake overlay never reads it\n")
+        shutil.copy(FIXTURE_HWH, self.path("x.hwh"))
+        os.environ["SOURCE_DATE_EPOCH"] = "1700000000"
+        os.environ["BOARD"] = "Pynq-Z2"
 
     def tearDown(self):
         shutil.rmtree(self.dir, ignore_errors=True)
@@ -371,14 +378,6 @@ class Base(unittest.TestCase):
 # ---- run_board ------------------------------------------------------------------
 
 class RunBoardTest(Base):
-    def setUp(self):
-        super().setUp()
-        self.bit = self.path("x.bit")
-        with open(self.bit, "wb") as f:
-            f.write(b"not a bitstream: the fake overlay never reads it\n")
-        shutil.copy(FIXTURE_HWH, self.path("x.hwh"))
-        os.environ["SOURCE_DATE_EPOCH"] = "1700000000"
-        os.environ["BOARD"] = "Pynq-Z2"
 
     def run_main(self, board, vin, rout, *extra):
         with board, Quiet() as q:
@@ -916,7 +915,7 @@ class EndToEndTest(Base):
         compute, count = tb_compute(tb, work)
         board_out, tb_out = self.path("board.jsonl"), self.path("tb.jsonl")
         with FakeBoard(compute), Quiet() as q:
-            rc = run_board.main(["--overlay", "x.bit", "--in", vin, "--out", board_out])
+            rc = run_board.main(["--overlay", self.bit, "--in", vin, "--out", board_out])
         self.assertEqual(rc, 0, q.err.getvalue())
         self.assertEqual(count[0], len(gen_lines) - 1 + 5)  # every vector but the 51-quadric one
         subprocess.run([tb, vin, tb_out], check=True, stdout=subprocess.DEVNULL)
