@@ -106,12 +106,13 @@ case "$vectors$results$cosim_vectors$cosim_out$work$root" in
 esac
 mkdir -p "$work" || die "cannot create $work"
 
-if [ "$cosim" -gt 0 ]; then
-  # The first N records of VECTORS, the header line kept, byte for byte.
-  awk -v n="$cosim" 'NR == 1 && /^[ \t]*\{[ \t]*"quadcheck"/ { print; next }
-                     /^[ \t\r]*$/ { next }
-                     k < n { print; k++ }' "$vectors" > "$cosim_vectors" || fail "cannot write $cosim_vectors"
-fi
+# first_n N IN OUT: the first N records of IN, its header line kept, byte for byte.
+first_n() {
+  awk -v n="$1" 'NR == 1 && /^[ \t]*\{[ \t]*"quadcheck"/ { print; next }
+                 /^[ \t\r]*$/ { next }
+                 k < n { print; k++ }' "$2" > "$3" || fail "cannot write $3"
+}
+[ "$cosim" -eq 0 ] || first_n "$cosim" "$vectors" "$cosim_vectors"
 
 cfg="$work/hls_config.cfg"
 write_config() {
@@ -181,9 +182,7 @@ fi
 if [ "$cosim" -gt 0 ]; then
   [ -f "$cosim_out" ] || fail "cosim wrote no $cosim_out (log: $log)"
   csim_subset="$work/cosim-csim-results.jsonl"
-  awk -v n="$cosim" 'NR == 1 && /^[ \t]*\{[ \t]*"quadcheck"/ { print; next }
-                     /^[ \t\r]*$/ { next }
-                     k < n { print; k++ }' "$results" > "$csim_subset" || fail "cannot write $csim_subset"
+  first_n "$cosim" "$results" "$csim_subset"
   echo "$prog: cosim (RTL) against csim, first $cosim vectors:" >&2
   python3 "$root/hw/pynq/compare.py" "$csim_subset" "$cosim_out" || status=1
   judged="$work/cosim-judge.jsonl"
