@@ -37,6 +37,7 @@ from contextlib import redirect_stderr, redirect_stdout
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
+import board_times  # noqa: E402
 import compare  # noqa: E402
 import qcfiles  # noqa: E402
 import run_board  # noqa: E402
@@ -802,6 +803,36 @@ class RunBoardTest(Base):
         self.assertEqual(p.returncode, 0, p.stderr.decode())
         with open(rout, "rb") as f:
             self.assertEqual(f.read(), clean)
+
+    def test_board_times_by_number_of_quadrics(self):
+        vin, clean = self.clean_run()
+        rout = self.path("clean.jsonl")
+        recs = [json.loads(t) for t in clean.decode().splitlines()][1:]
+        n_of = {"numbers": 1, "nan-payloads": 1, "zero": 0, "fifty": 50}  # ran with status ok
+        want = {}
+        for r in recs:
+            if r["id"] in n_of:
+                want.setdefault(n_of[r["id"]], []).append((r["board_ns"], r["ip_ns"]))
+        rows = board_times.table(vin, rout)
+        self.assertEqual(sorted(rows), [0, 1, 50])
+        for n, t in want.items():
+            b = sorted(x for x, _ in t)
+            i = sorted(y for _, y in t)
+            self.assertEqual(rows[n], (len(t), (b[0] + b[-1]) / 2, (i[0] + i[-1]) / 2), n)
+        with Quiet() as q:
+            self.assertEqual(board_times.main([vin, rout]), 0)
+        line50 = [x for x in q.out.getvalue().splitlines() if x.split()[0] == "50"][0].split()
+        self.assertEqual(float(line50[2]), round(rows[50][1] / 50 / 1e9, 9))
+        # a file without board times (the host test bench's, say): exit 1; bad input: 2
+        no_times = self.path("nt.jsonl")
+        with open(no_times, "w") as f:
+            f.write("\n".join(line.split(',"board_ns"')[0] + ("}" if ',"board_ns"' in line else "")
+                              for line in clean.decode().splitlines()) + "\n")
+        with Quiet() as q:
+            self.assertEqual(board_times.main([vin, no_times]), 1)
+        with Quiet() as q:
+            self.assertEqual(board_times.main([vin, self.path("nope.jsonl")]), 2)
+        self.assertIn("nope.jsonl:0: cannot open", q.err.getvalue())
 
     def test_ip_object_without_the_state_of_a_board(self):
         # DmaMasterTest alone: not idle and override of the registers
