@@ -1,4 +1,4 @@
-# Tests of the hw/ flow, label "hw;unit" (about 30 s in all on 2 cores):
+# Tests of the hw/ flow, label "hw;unit" (durations: docs/hardware.md, "Tested here"):
 #
 #  hw_tb_equals_core_lp64   the host test bench on the LP64 listing equals
 #                           `quadcheck eval --backend core --profile csim-lp64`
