@@ -153,7 +153,10 @@ HWY_INLINE VF Candidate(const Quad& q, const RayV& r, VF c_given, VF below, VF a
   const VF disc = O::sub(O::mul(B, B), O::mul(hn::Mul(four, A), C));
   const MF skip1 = hn::Or(a_zero, hn::Lt(disc, zero));
   const VF ds = hn::Sqrt(disc);
-  const VF two_a = hn::Mul(two, A);
+  // 2*A is 0 only where A == 0, a lane skipped anyway: divide by 1 there, so
+  // that no lane divides by zero (the scalar targets divide with C's `/`,
+  // which the sanitizer build traps on zero).
+  const VF two_a = hn::IfThenElse(a_zero, hn::Set(d, 1.0F), hn::Mul(two, A));
   const VF minus_b = hn::Xor(B, hn::SignBit(d));
   const VF t0 = O::div(O::sub(minus_b, ds), two_a);
   const VF t1 = O::div(O::add(minus_b, ds), two_a);
