@@ -12,6 +12,16 @@ quadcheck_add_fuzzer(kernel_diff fuzz_kernel_diff.cpp
                      LIBS quadcheck::core quadcheck::vectors quadcheck::listing_int32 quadcheck::listing_lp64)
 quadcheck_add_fuzzer(oracle_judge fuzz_oracle_judge.cpp LIBS ${_fuzz_oracle} quadcheck::vectors quadcheck::core)
 quadcheck_add_fuzzer(profile_spec fuzz_profile_spec.cpp LIBS quadcheck::core)
+# Planted failures for the test of the nightly job (not fuzzed nightly).
+quadcheck_add_fuzzer(nightly_selftest fuzz_nightly_selftest.cpp)
+
+# The nightly job on a tiny budget, with a kill -9 and a rerun (needs the
+# libFuzzer build: ctest --preset fuzz -L nightly-fuzz).
+if(QUADCHECK_LIBFUZZER)
+  add_test(NAME fuzz_nightly_script
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/nightly_test.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(fuzz_nightly_script PROPERTIES LABELS "fuzz;nightly;nightly-fuzz" TIMEOUT 900)
+endif()
 
 # The generator of the seed corpora (a tool, not a test; built on request):
 #   cmake --build build/<dir> --target fuzz_make_corpus

@@ -21,6 +21,7 @@
 #include <string>
 
 #include "fuzz_input.hpp"
+#include "fuzz_mutator.hpp"
 #include "listing.hpp"
 #include "quadcheck/core/kernel.hpp"
 
@@ -120,3 +121,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (std::size_t k = 0; k < layout::kOutWords; ++k) note(360 + 5 * k + word_kind(m32.words[k]));
   return 0;
 }
+
+#ifdef QUADCHECK_LIBFUZZER
+// The structure-aware mutator (fuzz_mutator.hpp); no prefix before the vector.
+namespace {
+void no_prefix(qf::Bytes&) {}
+}  // namespace
+QUADCHECK_FUZZ_CUSTOM_MUTATOR(layout::kMaxQuads, no_prefix)
+#endif

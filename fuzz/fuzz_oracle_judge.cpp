@@ -17,12 +17,23 @@
 //    decision at risk, on the flipped quadric (kFlipNearest: nearest or cap
 //    at risk; kFlipCap: cap at risk) - the mapping of
 //    tests/bounds/soundness_test.cpp.
+//
+// Search (fuzz_mutator.hpp): a structure-aware LLVMFuzzerCustomMutator and
+// LLVMFuzzerCustomCrossOver (QUADCHECK_FUZZ_NO_MUTATOR=1 in the environment
+// turns them into libFuzzer's byte mutation, for comparison), and extra
+// counters for the size of the errors (bits per field, error/bound ratio,
+// ulp distance of each decision to its threshold). With
+// QUADCHECK_FUZZ_REPORT=1 each input prints "quadcheck-fuzz: class <name>"
+// (the nightly job records when each class was first reached).
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
 
 #include "fuzz_input.hpp"
+#include "fuzz_mutator.hpp"
 #include "quadcheck/core/kernel.hpp"
 #include "quadcheck/oracle/bounds.hpp"
 #include "quadcheck/oracle/oracle.hpp"
@@ -42,9 +53,45 @@ constexpr std::size_t kMaxQuads = 4;
 // set of decisions at risk. A new combination is kept in the corpus.
 __attribute__((section("__libfuzzer_extra_counters"))) std::uint8_t g_extra[256];
 void note(std::size_t k) { g_extra[k % sizeof g_extra] = 1; }
+// Error magnitude (fuzz_mutator.hpp): per (region, field) a bucket.
+__attribute__((section("__libfuzzer_extra_counters"))) std::uint8_t g_error[2048];
+void note_error(std::size_t region, std::size_t bucket) { g_error[(region * 34 + bucket) % sizeof g_error] = 1; }
 #else
 void note(std::size_t) {}
+void note_error(std::size_t, std::size_t) {}
 #endif
+
+// Regions of g_error: 0..9 bits of error (A..t1 of any quadric, t, point,
+// normal), 10..19 the ratio buckets of the same fields, 20..24 the ulp
+// distance of A, disc, t1, t0, the candidate to their thresholds.
+void error_features(const oracle::BoundsCheck& c, const core::Trace& tr) {
+  auto field = [](std::size_t f, float kf, const oracle::FieldCheck& fc) {
+    if (!fc.defined) return;
+    note_error(f, qf::bit_bucket(qf::error_ulps(kf, fc.observed)));
+    note_error(10 + f, qf::ratio_bucket(fc.bound > 0 ? fc.observed / fc.bound : 0));
+  };
+  for (std::size_t x = 0; x < c.quads.size(); ++x) {
+    const core::QuadTrace& t = tr.quads[x];
+    const float kf[oracle::kQuadFields] = {t.A, t.B, t.C, t.disc, t.ds, t.t0, t.t1};
+    for (std::size_t f = 0; f < oracle::kQuadFields; ++f) field(f, kf[f], c.quads[x][f]);
+    note_error(20, qf::bit_bucket(static_cast<double>(qf::ulp_distance(t.A, 0.0F))));
+    if (t.branch != core::Branch::kAZero) note_error(21, qf::bit_bucket(static_cast<double>(qf::ulp_distance(t.disc, 0.0F))));
+    if (c.quads[x][6].defined) note_error(22, qf::bit_bucket(static_cast<double>(qf::ulp_distance(t.t1, core::kEpsilonAsFloat))));
+    if (c.quads[x][5].defined) note_error(23, qf::bit_bucket(static_cast<double>(qf::ulp_distance(t.t0, core::kEpsilonAsFloat))));
+    if (c.quads[x][5].defined) note_error(24, qf::bit_bucket(static_cast<double>(qf::ulp_distance(t.t_final, core::kInitialTFinal))));
+  }
+  if (!c.same_hit) return;
+  field(7, tr.t_final, c.t);
+  for (std::size_t k = 0; k < 3; ++k) field(8, tr.point[k], c.point[k]), field(9, 1.0F, c.normal[k]);
+}
+
+bool report_classes() {
+  static const bool on = [] {
+    const char* e = std::getenv("QUADCHECK_FUZZ_REPORT");
+    return e && *e && *e != '0';
+  }();
+  return on;
+}
 
 
 std::string context(const quadcheck::vectors::Vector& v, const core::Profile& p) {
@@ -111,6 +158,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   note(static_cast<std::size_t>(j.cls));
   note(32 + static_cast<std::size_t>(j.rounding));
   note(64 + static_cast<std::size_t>(j.geometry));
+  if (report_classes()) std::fprintf(stderr, "quadcheck-fuzz: class %s\n", oracle::class_name(j.cls));
   if (!b.defined) return 0;
 
   oracle::BoundsCheck c;
@@ -119,6 +167,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const std::exception& e) {
     qf::fail(kTarget, std::string("oracle::check threw: ") + e.what() + context(v, prof));
   }
+  error_features(c, tr);
   if (!c.all_within()) qf::fail(kTarget, "BOUND VIOLATED" + field_failures(c) + context(v, prof));
   if (oracle::is_flip(j.rounding) && !oracle::flip_flagged(j, b))
     qf::fail(kTarget, std::string("FLIP NOT FLAGGED: ") + oracle::class_name(j.rounding) + " at quadric " +
@@ -129,3 +178,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   note(96 + risk);
   return 0;
 }
+
+#ifdef QUADCHECK_LIBFUZZER
+namespace {
+void read_prefix(qf::Bytes& in) { (void)qf::pick_profile(in); }
+}  // namespace
+QUADCHECK_FUZZ_CUSTOM_MUTATOR(kMaxQuads, read_prefix)
+#endif

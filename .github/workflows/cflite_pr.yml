@@ -1,0 +1,35 @@
+# ClusterFuzzLite code-change fuzzing: every pull request fuzzes the targets
+# its change affects for a few minutes (docs/fuzzing.md, "Scale-out").
+# UNCONFIRMED: not run from the development machine.
+name: ClusterFuzzLite PR fuzzing
+on:
+  pull_request:
+    paths: ['core/**', 'vectors/**', 'oracle/**', 'fuzz/**', 'cmake/**', 'CMakeLists.txt', '.clusterfuzzlite/**']
+permissions: read-all
+jobs:
+  PR:
+    runs-on: ubuntu-latest
+    concurrency:
+      group: ${{ github.workflow }}-${{ matrix.sanitizer }}-${{ github.ref }}
+      cancel-in-progress: true
+    strategy:
+      fail-fast: false
+      matrix:
+        sanitizer: [address, undefined]
+    steps:
+      - name: Build fuzzers (${{ matrix.sanitizer }})
+        id: build
+        uses: google/clusterfuzzlite/actions/build_fuzzers@v1
+        with:
+          language: c++
+          github-token: ${{ secrets.GITHUB_TOKEN }}
+          sanitizer: ${{ matrix.sanitizer }}
+      - name: Run fuzzers (${{ matrix.sanitizer }})
+        id: run
+        uses: google/clusterfuzzlite/actions/run_fuzzers@v1
+        with:
+          github-token: ${{ secrets.GITHUB_TOKEN }}
+          fuzz-seconds: 600
+          mode: code-change
+          sanitizer: ${{ matrix.sanitizer }}
+          output-sarif: true

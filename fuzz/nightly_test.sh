@@ -1,0 +1,99 @@
+#!/usr/bin/env bash
+# fuzz/nightly_test.sh BUILD_DIR - the test of scripts/nightly.sh (ctest
+# fuzz_nightly_script, labels fuzz, nightly, nightly-fuzz) on a tiny budget,
+# with the libFuzzer build BUILD_DIR (the `fuzz` preset):
+#  1. a night of profile_spec and nightly_selftest (planted failures): the
+#     job exits 1, both planted checks are new findings (one regression input
+#     each, however many crash files the workers wrote), each regression input
+#     reproduces its check, the summary has execs/s, coverage, features and
+#     the first time each class was reached, and the corpus grew;
+#  2. a night killed with kill -9 in the middle of fuzzing: the corpus holds
+#     only complete files named by their SHA-1, nothing was lost, and a rerun
+#     continues the same night, finishes it and writes its summary;
+#  3. another night of nightly_selftest: the same failures are duplicates,
+#     not new findings (exit 0), and the corpus never shrank.
+set -euo pipefail
+build=$1
+here=$(cd "$(dirname "$0")/.." && pwd)
+D=$(mktemp -d "${TMPDIR:-/tmp}/quadcheck-nightly-test.XXXXXX")
+trap 'rm -rf "$D"' EXIT
+export QUADCHECK_NIGHTLY_DIR="$D/state" QUADCHECK_NIGHTLY_BUILD="$build" QUADCHECK_NIGHTLY_NO_BUILD=1
+export QUADCHECK_NIGHTLY_REGRESSIONS="$D/regressions" QUADCHECK_NIGHTLY_FORK=2 QUADCHECK_NIGHTLY_MINIMIZE_RUNS=2000
+fail() { echo "FAIL: $*" >&2; exit 1; }
+check_corpus() {  # every corpus file is complete: its name is the SHA-1 of its bytes
+  local f n=0
+  for f in "$QUADCHECK_NIGHTLY_DIR/corpus/$1"/*; do
+    [ -f "$f" ] || continue
+    [ "$(sha1sum <"$f" | cut -c1-40)" = "$(basename "$f")" ] || fail "corpus/$1/$(basename "$f") is not a complete file"
+    n=$((n + 1))
+  done
+  echo "$n"
+}
+
+echo "-- 1. a night with planted failures"
+set +e
+QUADCHECK_NIGHTLY_SECONDS=10 bash "$here/scripts/nightly.sh" profile_spec nightly_selftest >"$D/run1.log" 2>&1
+rc=$?
+set -e
+cat "$D/run1.log"
+[ "$rc" -eq 1 ] || fail "expected exit 1 (new findings), got $rc"
+night=$(ls "$D/state/nights" | head -n1)
+S="$D/state/nights/$night/summary.json"
+[ -f "$S" ] && [ -f "$D/state/nights/$night/summary.md" ] || fail "no summary"
+[ ! -e "$D/state/current" ] || fail "the night is still marked in progress"
+jq -e '.targets | length == 2' "$S" >/dev/null || fail "summary does not list both targets"
+jq -e '.targets[] | select(.target == "profile_spec") | .executions > 1000 and .execs_per_sec > 0 and .coverage > 0
+       and .features > 0 and .corpus_after > 0 and .parser_budget_execs == 10000000' "$S" >/dev/null ||
+  fail "profile_spec: missing executions, coverage or features: $(jq -c '.targets[0]' "$S")"
+jq -e '[.targets[] | select(.target == "nightly_selftest") | .new_findings[].check] | sort ==
+       ["planted check A", "planted check B at N"]' "$S" >/dev/null ||
+  fail "the two planted checks are not exactly the new findings: $(jq -c '.targets[1].new_findings' "$S")"
+jq -e '.targets[] | select(.target == "nightly_selftest") | (.classes | length) >= 2 and
+       all(.classes[]; .night != null and .utc != null and .seconds_into_run >= 0)' "$S" >/dev/null ||
+  fail "classes not recorded: $(jq -c '.targets[1].classes' "$S")"
+n=$(ls "$D/regressions/nightly_selftest/inputs" | wc -l)
+[ "$n" -eq 2 ] || fail "expected 2 regression inputs, found $n"
+for f in "$D/regressions/nightly_selftest/inputs"/*; do
+  id=$(basename "$f")
+  [ -s "$D/regressions/nightly_selftest/notes/$id.md" ] || fail "no note for $id"
+  if "$build/fuzz/fuzz_nightly_selftest" "$f" >"$D/replay.log" 2>&1; then fail "regression $id does not reproduce"; fi
+  grep -q 'PROPERTY FAILED: planted check' "$D/replay.log" || fail "regression $id fails for another reason"
+done
+ps_count=$(check_corpus profile_spec)
+[ "$ps_count" -gt 0 ] || fail "profile_spec corpus is empty"
+
+echo "-- 2. kill -9 in the middle of a night, then a rerun"
+QUADCHECK_NIGHTLY_SECONDS=60 setsid bash "$here/scripts/nightly.sh" profile_spec >"$D/run2.log" 2>&1 &
+pid=$!
+sleep 8
+kill -9 -- "-$pid" 2>/dev/null || kill -9 "$pid"
+wait "$pid" 2>/dev/null || true
+[ -f "$D/state/current" ] || fail "the killed night is not marked in progress"
+stamp=$(cat "$D/state/current")
+after_kill=$(check_corpus profile_spec)
+[ "$after_kill" -ge "$ps_count" ] || fail "the corpus shrank after kill -9 ($ps_count -> $after_kill)"
+set +e
+QUADCHECK_NIGHTLY_SECONDS=3 bash "$here/scripts/nightly.sh" profile_spec >"$D/run3.log" 2>&1
+rc=$?
+set -e
+cat "$D/run3.log"
+[ "$rc" -eq 0 ] || fail "the rerun exited $rc"
+grep -q "continuing the night $stamp" "$D/run3.log" || fail "the rerun did not continue the night $stamp"
+[ -f "$D/state/nights/$stamp/summary.json" ] || fail "the continued night has no summary"
+[ ! -e "$D/state/current" ] || fail "the continued night is still marked in progress"
+after_rerun=$(check_corpus profile_spec)
+[ "$after_rerun" -ge "$after_kill" ] || fail "the corpus shrank ($after_kill -> $after_rerun)"
+if find "$D/state/corpus" -name '*.tmp.*' | grep -q .; then fail "temporary files left in the corpus"; fi
+
+echo "-- 3. the same failures again: duplicates"
+set +e
+QUADCHECK_NIGHTLY_SECONDS=5 bash "$here/scripts/nightly.sh" nightly_selftest >"$D/run4.log" 2>&1
+rc=$?
+set -e
+cat "$D/run4.log"
+[ "$rc" -eq 0 ] || fail "known findings were reported as new (exit $rc)"
+last=$(ls "$D/state/nights" | sort | tail -n1)
+jq -e '.targets[0] | (.new_findings | length) == 0 and (.duplicate_findings | length) >= 1' \
+  "$D/state/nights/$last/summary.json" >/dev/null || fail "expected duplicates only: $(jq -c '.targets[0]' "$D/state/nights/$last/summary.json")"
+[ "$(ls "$D/regressions/nightly_selftest/inputs" | wc -l)" -eq 2 ] || fail "a duplicate was written as a new regression"
+echo "PASS: nightly job (persistent corpus, triage, kill -9 and rerun)"
