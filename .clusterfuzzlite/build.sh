@@ -40,4 +40,4 @@ for exe in "$work"/fuzz/fuzz_*; do
   zipdir "$OUT/fuzz_${name}_seed_corpus.zip" "$src/fuzz/corpus/$name" "$src/fuzz/regressions/$name/inputs"
   if [ -f "$src/fuzz/$name.dict" ]; then cp "$src/fuzz/$name.dict" "$OUT/fuzz_$name.dict"; fi
 done
-echo "build.sh: $(ls "$OUT"/fuzz_* | grep -vc '\.') fuzz targets in $OUT"
+echo "build.sh: $(find "$OUT" -maxdepth 1 -type f -name 'fuzz_*' ! -name '*.*' | wc -l) fuzz targets in $OUT"

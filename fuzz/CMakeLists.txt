@@ -22,6 +22,10 @@ if(QUADCHECK_LIBFUZZER)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/nightly_test.sh ${PROJECT_BINARY_DIR})
   set_tests_properties(fuzz_nightly_script PROPERTIES LABELS "fuzz;nightly;nightly-fuzz" TIMEOUT 900)
 endif()
+# The OSS-Fuzz / ClusterFuzzLite build script run with OSS-Fuzz's variables
+# (a full clang ASan build of the fuzzers: several minutes).
+add_test(NAME fuzz_ossfuzz_build COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ossfuzz_test.sh)
+set_tests_properties(fuzz_ossfuzz_build PROPERTIES LABELS "fuzz;nightly;ossfuzz" TIMEOUT 3600)
 
 # The generator of the seed corpora (a tool, not a test; built on request):
 #   cmake --build build/<dir> --target fuzz_make_corpus

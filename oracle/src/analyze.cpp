@@ -441,13 +441,14 @@ Counters counters() {
   auto& c = detail::cells();
   auto ld = [](const std::atomic<std::uint64_t>& a) { return a.load(std::memory_order_relaxed); };
   return Counters{ld(c.quads_fast),   ld(c.quads_exact),   ld(c.compares_fast), ld(c.compares_exact),
-                  ld(c.outputs_fast), ld(c.outputs_exact), ld(c.midpoints_exact)};
+                  ld(c.outputs_fast), ld(c.outputs_exact), ld(c.midpoints_exact),
+                  ld(c.hits_fast),    ld(c.hits_exact)};
 }
 
 void reset_counters() {
   auto& c = detail::cells();
   for (auto* a : {&c.quads_fast, &c.quads_exact, &c.compares_fast, &c.compares_exact, &c.outputs_fast,
-                  &c.outputs_exact, &c.midpoints_exact})
+                  &c.outputs_exact, &c.midpoints_exact, &c.hits_fast, &c.hits_exact})
     a->store(0, std::memory_order_relaxed);
 }
 

@@ -212,7 +212,9 @@ void attach_bound(Judgement& j, const vectors::Vector& v, const core::Trace& tr,
     return;
   }
   j.bound_applies = true;
-  if (tr.index >= 0) j.hit_errors = check_hit(v, tr, opt.profile, j.bounds, j.exact_kernel);
+  if (tr.index >= 0)
+    j.hit_errors = opt.force_exact ? check_hit(v, tr, opt.profile, j.bounds, j.exact_kernel)
+                                   : check_hit_certified(v, tr, opt.profile, j.bounds, j.exact_kernel);
   std::string why;
   if (j.hit_errors.same_hit) {
     const HitCheck& h = j.hit_errors;

@@ -253,6 +253,8 @@ struct Counters {
   std::uint64_t outputs_fast = 0;     // references whose words came from intervals
   std::uint64_t outputs_exact = 0;    // ... from the 256-bit MPFR path
   std::uint64_t midpoints_exact = 0;  // words whose rounding needed an exact midpoint test
+  std::uint64_t hits_fast = 0;        // judged hits whose errors intervals decided (check_hit_certified)
+  std::uint64_t hits_exact = 0;       // ... that needed the exact check_hit
 };
 Counters counters();
 void reset_counters();
