@@ -14,8 +14,10 @@
 //     rotation rounded to float);
 //   * two quadrics swapped, one duplicated, one removed;
 //   * the prefix (profile) bytes changed, or libFuzzer's own byte mutation
-//     (LLVMFuzzerMutate) on the encoding, now and then.
-// Crossover: the ray of one parent with the quadrics of both interleaved.
+//     (LLVMFuzzerMutate): one time in ten on RAW inputs, two in three on
+//     STRUCTURED ones (bytes keep their recipes, the re-encoding loses them).
+// Crossover: half the time a byte splice, else the ray of one parent with
+// the quadrics of both interleaved.
 //
 // Features (error_features): libFuzzer extra counters for the size of an
 // error, so an input that makes an error larger is kept even when it takes
@@ -186,13 +188,29 @@ std::size_t prefix_length(const std::uint8_t* data, std::size_t size, ReadPrefix
   return size - in.left();
 }
 
+// A byte splice: a prefix of one parent and a suffix of the other (half of
+// the custom crossovers, and all of them with QUADCHECK_FUZZ_NO_MUTATOR=1).
+inline std::size_t splice(const std::uint8_t* d1, std::size_t s1, const std::uint8_t* d2, std::size_t s2,
+                          std::uint8_t* out, std::size_t max_size, unsigned seed) {
+  std::mt19937 rng(seed);
+  const std::size_t a = s1 ? rng() % (s1 + 1) : 0, b = s2 ? rng() % (s2 + 1) : 0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < a && n < max_size; ++k) out[n++] = d1[k];
+  for (std::size_t k = b; k < s2 && n < max_size; ++k) out[n++] = d2[k];
+  return n;
+}
+
 // LLVMFuzzerCustomMutator for a target whose input is `prefix, vector`.
 template <typename ReadPrefix>
 std::size_t custom_mutate(std::uint8_t* data, std::size_t size, std::size_t max_size, unsigned seed,
                           std::size_t max_quads, ReadPrefix read_prefix) {
   Mutator m(seed, max_quads);
-  if (m.pick(10) == 0) return LLVMFuzzerMutate(data, size, max_size);  // byte-level, now and then
-  std::vector<std::uint8_t> pre(data, data + prefix_length(data, size, read_prefix));
+  const std::size_t plen = prefix_length(data, size, read_prefix);
+  // A STRUCTURED input (fuzz_input.hpp) is mostly mutated as bytes, which
+  // keeps its recipes (the raw re-encoding would lose them); a RAW one now and then.
+  const bool structured = plen < size && (data[plen] & 1u) != 0;
+  if (m.pick(structured ? 3 : 10) < (structured ? 2u : 1u)) return LLVMFuzzerMutate(data, size, max_size);
+  std::vector<std::uint8_t> pre(data, data + plen);
   Bytes in(data, size);
   read_prefix(in);
   vectors::Vector v = build_vector(in, max_quads);
@@ -210,6 +228,7 @@ std::size_t custom_crossover(const std::uint8_t* d1, std::size_t s1, const std::
                              std::uint8_t* out, std::size_t max_size, unsigned seed, std::size_t max_quads,
                              ReadPrefix read_prefix) {
   Mutator m(seed, max_quads);
+  if (m.pick(2) == 0) return splice(d1, s1, d2, s2, out, max_size, seed);  // keeps STRUCTURED recipes
   std::vector<std::uint8_t> pre(d1, d1 + prefix_length(d1, s1, read_prefix));
   Bytes a(d1, s1), b(d2, s2);
   read_prefix(a);
@@ -227,18 +246,6 @@ std::size_t custom_crossover(const std::uint8_t* d1, std::size_t s1, const std::
   va.quads = qs;
   va.num_quads = static_cast<std::int32_t>(qs.size());
   return encode_raw(pre.data(), pre.size(), va, out, max_size);
-}
-
-// The comparison run's crossover (QUADCHECK_FUZZ_NO_MUTATOR=1): a prefix of
-// one parent and a suffix of the other, bytes as they are.
-inline std::size_t splice(const std::uint8_t* d1, std::size_t s1, const std::uint8_t* d2, std::size_t s2,
-                          std::uint8_t* out, std::size_t max_size, unsigned seed) {
-  std::mt19937 rng(seed);
-  const std::size_t a = s1 ? rng() % (s1 + 1) : 0, b = s2 ? rng() % (s2 + 1) : 0;
-  std::size_t n = 0;
-  for (std::size_t k = 0; k < a && n < max_size; ++k) out[n++] = d1[k];
-  for (std::size_t k = b; k < s2 && n < max_size; ++k) out[n++] = d2[k];
-  return n;
 }
 
 inline bool mutator_off() {

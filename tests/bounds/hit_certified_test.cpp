@@ -1,0 +1,93 @@
+// tests/bounds/hit_certified_test.cpp - oracle::check_hit_certified (the
+// judge's hit errors from the certified filter's enclosures) against the
+// exact oracle::check_hit, on the default set and on 50-quadric camera
+// scenes (400 vectors), under every preset profile:
+//  * same same_hit, and per field the same `defined` and the same `within`;
+//  * the observed error within 2^-10 relative, or 2^-16 ulp of the kernel's
+//    float, of the exact one (the certified path's documented accuracy);
+//  * the certified path decides at least 90% of the hits on the default set
+//    and 25% on these scenes, so the comparison exercises it rather than
+//    the fallback.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "quadcheck/core/kernel.hpp"
+#include "quadcheck/core/profile.hpp"
+#include "quadcheck/oracle/bounds.hpp"
+#include "quadcheck/oracle/oracle.hpp"
+#include "quadcheck/vectors/generate.hpp"
+
+namespace qc = quadcheck::core;
+namespace qv = quadcheck::vectors;
+namespace qo = quadcheck::oracle;
+
+namespace {
+
+void same_field(const qo::FieldCheck& fast, const qo::FieldCheck& exact, float kf, const std::string& where) {
+  ASSERT_EQ(fast.defined, exact.defined) << where;
+  if (!exact.defined) return;
+  EXPECT_EQ(fast.within, exact.within) << where;
+  if (std::isinf(exact.observed)) {
+    EXPECT_TRUE(std::isinf(fast.observed)) << where;
+    return;
+  }
+  const double ulp = static_cast<double>(std::nextafter(std::fabs(kf), INFINITY)) - std::fabs(static_cast<double>(kf));
+  const double tol = std::fmax(0x1p-10 * exact.observed, 0x1p-16 * ulp) * 1.01;
+  EXPECT_LE(std::fabs(fast.observed - exact.observed), tol)
+      << where << ": certified " << fast.observed << ", exact " << exact.observed;
+}
+
+void compare(const std::vector<qv::Vector>& vs, double min_fast_share) {
+  for (const auto& preset : qc::kPresets) {
+    qo::Options opt;
+    opt.profile = preset.profile;
+    qo::reset_counters();
+    std::size_t hits = 0;
+    for (const auto& v : vs) {
+      qc::Trace tr;
+      qc::evaluate(v.input(), opt.profile, &tr);
+      if (tr.index < 0) continue;
+      const qo::VectorBounds b = qo::bound(v, tr, opt.profile);
+      if (!b.defined) continue;
+      const qo::Reference ra = qo::reference(v, qo::Which::kExactKernel, opt);
+      const qo::HitCheck e = qo::check_hit(v, tr, opt.profile, b, ra);
+      const qo::HitCheck f = qo::check_hit_certified(v, tr, opt.profile, b, ra);
+      const std::string where = v.id + " under " + std::string(preset.name);
+      ASSERT_EQ(f.same_hit, e.same_hit) << where;
+      if (!e.same_hit) continue;
+      ++hits;
+      same_field(f.t, e.t, tr.t_final, where + " t");
+      for (std::size_t k = 0; k < 3; ++k) {
+        same_field(f.point[k], e.point[k], tr.point[k], where + " point " + std::to_string(k));
+        const float kn = qc::with_arith(opt.profile, [&]<typename A>() { return A::mul(tr.gradient[k], tr.mod.result); });
+        same_field(f.normal[k], e.normal[k], kn, where + " normal " + std::to_string(k));
+      }
+    }
+    const qo::Counters c = qo::counters();
+    EXPECT_GT(hits, 100u) << preset.name;
+    const double share = static_cast<double>(c.hits_fast) / static_cast<double>(c.hits_fast + c.hits_exact);
+    EXPECT_GE(share, min_fast_share) << preset.name << ": the certified path decided too few hits";
+  }
+}
+
+TEST(HitCertified, AgreesWithExactOnTheDefaultSet) {
+  std::vector<qv::Vector> vs;
+  qv::families()[0].generate(qv::GenOptions{}, [&](const qv::Vector& v) { vs.push_back(v); });
+  compare(vs, 0.9);
+}
+
+TEST(HitCertified, AgreesWithExactOn50QuadricScenes) {
+  const qv::Family* fam = qv::find_family("mixed");
+  ASSERT_NE(fam, nullptr);
+  qv::GenOptions opt;
+  opt.rays = "camera";
+  opt.quads_per_vector = 50;
+  opt.count = 400;
+  std::vector<qv::Vector> vs;
+  fam->generate(opt, [&](const qv::Vector& v) { vs.push_back(v); });
+  compare(vs, 0.25);
+}
+
+}  // namespace
