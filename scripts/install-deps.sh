@@ -12,6 +12,7 @@ packages=(
   libglm-dev                                 # core/ vector types
   libcli11-dev                               # cli/ (CLI11)
   nlohmann-json3-dev                         # vectors/ (JSON Lines)
+  jq zip unzip                               # scripts/nightly.sh (summaries), fuzz/ossfuzz_test.sh (seed zips)
 )
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
