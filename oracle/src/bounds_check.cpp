@@ -177,9 +177,10 @@ HitEnclosure enclose_hit_affine(const float* q, const core::Ray& ray, const Iv& 
 
 // A FieldCheck from an enclosure x of the exact value: decided when the
 // enclosure lies inside [kf - bound, kf + bound] (decided exactly) or wholly
-// outside it, and the distance |kf - x| is known to 2^-10 relative, or to
-// 2^-16 ulp of kf (then
-// `observed` is the middle of its enclosure, at most the bound when within).
+// outside it, and the distance |kf - x| is known to 2^-10 relative with kf
+// outside the enclosure, or is exactly 0 (a point enclosure at kf); then
+// `observed` is the middle of its enclosure, at most the bound when within.
+// (kf inside the enclosure: the error may be exactly 0, so exact arithmetic.)
 // False: the caller falls back to exact arithmetic.
 bool certified_field(float kf, double bound, const Iv& x, FieldCheck* out) {
   if (!iv_finite(x) || !(bound >= 0)) return false;
@@ -207,10 +208,13 @@ bool certified_field(float kf, double bound, const Iv& x, FieldCheck* out) {
     else if (dlo > bound) fc.within = false;
     else return false;
   }
-  if (x.lo == k && x.hi == k) dlo = dhi = 0;  // the kernel's float is the exact value
-  // Known to 2^-10 relative, or to 2^-16 of an ulp of the kernel's float.
-  const double ulp = static_cast<double>(std::nextafter(std::fabs(kf), INFINITY)) - std::fabs(k);
-  if (!(dhi - dlo <= 0x1p-10 * dhi) && !(dhi - dlo <= 0x1p-16 * ulp)) return false;
+  if (x.lo == k && x.hi == k) {
+    dlo = dhi = 0;  // the kernel's float is the exact value
+  } else if (!(dlo > 0)) {
+    return false;  // kf inside the enclosure: the error may be exactly 0, which only exact arithmetic tells
+  } else if (!(dhi - dlo <= 0x1p-10 * dhi)) {
+    return false;  // known to 2^-10 relative at least
+  }
   fc.observed = 0.5 * dlo + 0.5 * dhi;
   if (fc.within) fc.observed = dmin(fc.observed, bound);
   *out = fc;

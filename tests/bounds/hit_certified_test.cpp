@@ -3,8 +3,8 @@
 // exact oracle::check_hit, on the default set and on 50-quadric camera
 // scenes (400 vectors), under every preset profile:
 //  * same same_hit, and per field the same `defined` and the same `within`;
-//  * the observed error within 2^-10 relative, or 2^-16 ulp of the kernel's
-//    float, of the exact one (the certified path's documented accuracy);
+//  * the observed error within 2^-10 relative of the exact one (the certified
+//    path's documented accuracy), and exactly 0 when the exact one is;
 //  * the certified path decides at least 90% of the hits on the default set
 //    and 25% on these scenes, so the comparison exercises it rather than
 //    the fallback.
@@ -33,8 +33,11 @@ void same_field(const qo::FieldCheck& fast, const qo::FieldCheck& exact, float k
     EXPECT_TRUE(std::isinf(fast.observed)) << where;
     return;
   }
-  const double ulp = static_cast<double>(std::nextafter(std::fabs(kf), INFINITY)) - std::fabs(static_cast<double>(kf));
-  const double tol = std::fmax(0x1p-10 * exact.observed, 0x1p-16 * ulp) * 1.01;
+  (void)kf;
+  if (exact.observed == 0) {
+    EXPECT_EQ(fast.observed, 0.0) << where;
+  }
+  const double tol = 0x1p-10 * exact.observed * 1.01;
   EXPECT_LE(std::fabs(fast.observed - exact.observed), tol)
       << where << ": certified " << fast.observed << ", exact " << exact.observed;
 }

@@ -181,7 +181,8 @@ HitCheck check_hit(const vectors::Vector& v, const core::Trace& trace, const cor
                    const VectorBounds& b, const Reference& ref_a);
 // The same from the certified filter's enclosures (fast.hpp) where they
 // decide (the hit's root and |n|^2's float certain, every "within" decided,
-// the error known to 2^-10 relative or 2^-16 ulp of the kernel's float: `observed` is then the middle of its
+// the error known to 2^-10 relative (the kernel's float outside the
+// enclosure) or exactly 0: `observed` is then the middle of its
 // enclosure), else check_hit itself; what judge() uses unless force_exact.
 // Counters::hits_fast / hits_exact count the two paths.
 HitCheck check_hit_certified(const vectors::Vector& v, const core::Trace& trace, const core::Profile& profile,
