@@ -20,6 +20,15 @@ trap 'rm -rf "$D"' EXIT
 export QUADCHECK_NIGHTLY_DIR="$D/state" QUADCHECK_NIGHTLY_BUILD="$build" QUADCHECK_NIGHTLY_NO_BUILD=1
 export QUADCHECK_NIGHTLY_REGRESSIONS="$D/regressions" QUADCHECK_NIGHTLY_FORK=2 QUADCHECK_NIGHTLY_MINIMIZE_RUNS=2000
 fail() { echo "FAIL: $*" >&2; exit 1; }
+night() {  # night SECONDS LOG TARGET...: one run of the job; sets rc, shows its output
+  local secs=$1 log=$2
+  shift 2
+  set +e
+  QUADCHECK_NIGHTLY_SECONDS=$secs bash "$here/scripts/nightly.sh" "$@" >"$log" 2>&1
+  rc=$?
+  set -e
+  cat "$log"
+}
 check_corpus() {  # every corpus file is complete: its name is the SHA-1 of its bytes
   local f n=0
   for f in "$QUADCHECK_NIGHTLY_DIR/corpus/$1"/*; do
@@ -31,11 +40,7 @@ check_corpus() {  # every corpus file is complete: its name is the SHA-1 of its 
 }
 
 echo "-- 1. a night with planted failures"
-set +e
-QUADCHECK_NIGHTLY_SECONDS=10 bash "$here/scripts/nightly.sh" profile_spec nightly_selftest >"$D/run1.log" 2>&1
-rc=$?
-set -e
-cat "$D/run1.log"
+night 10 "$D/run1.log" profile_spec nightly_selftest
 [ "$rc" -eq 1 ] || fail "expected exit 1 (new findings), got $rc"
 night=$(ls "$D/state/nights" | head -n1)
 S="$D/state/nights/$night/summary.json"
@@ -72,11 +77,7 @@ wait "$pid" 2>/dev/null || true
 stamp=$(cat "$D/state/current")
 after_kill=$(check_corpus profile_spec)
 [ "$after_kill" -ge "$ps_count" ] || fail "the corpus shrank after kill -9 ($ps_count -> $after_kill)"
-set +e
-QUADCHECK_NIGHTLY_SECONDS=3 bash "$here/scripts/nightly.sh" profile_spec >"$D/run3.log" 2>&1
-rc=$?
-set -e
-cat "$D/run3.log"
+night 3 "$D/run3.log" profile_spec
 [ "$rc" -eq 0 ] || fail "the rerun exited $rc"
 grep -q "continuing the night $stamp" "$D/run3.log" || fail "the rerun did not continue the night $stamp"
 [ -f "$D/state/nights/$stamp/summary.json" ] || fail "the continued night has no summary"
@@ -86,11 +87,7 @@ after_rerun=$(check_corpus profile_spec)
 if find "$D/state/corpus" -name '*.tmp.*' | grep -q .; then fail "temporary files left in the corpus"; fi
 
 echo "-- 3. the same failures again: duplicates"
-set +e
-QUADCHECK_NIGHTLY_SECONDS=5 bash "$here/scripts/nightly.sh" nightly_selftest >"$D/run4.log" 2>&1
-rc=$?
-set -e
-cat "$D/run4.log"
+night 5 "$D/run4.log" nightly_selftest
 [ "$rc" -eq 0 ] || fail "known findings were reported as new (exit $rc)"
 last=$(ls "$D/state/nights" | sort | tail -n1)
 jq -e '.targets[0] | (.new_findings | length) == 0 and (.duplicate_findings | length) >= 1' \
