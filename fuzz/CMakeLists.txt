@@ -12,6 +12,7 @@ quadcheck_add_fuzzer(kernel_diff fuzz_kernel_diff.cpp
                      LIBS quadcheck::core quadcheck::vectors quadcheck::listing_int32 quadcheck::listing_lp64)
 quadcheck_add_fuzzer(oracle_judge fuzz_oracle_judge.cpp LIBS ${_fuzz_oracle} quadcheck::vectors quadcheck::core)
 quadcheck_add_fuzzer(profile_spec fuzz_profile_spec.cpp LIBS quadcheck::core)
+quadcheck_add_fuzzer(batch_diff fuzz_batch_diff.cpp LIBS quadcheck::core_batch quadcheck::vectors)
 # Planted failures for the test of the nightly job (not fuzzed nightly).
 quadcheck_add_fuzzer(nightly_selftest fuzz_nightly_selftest.cpp)
 
