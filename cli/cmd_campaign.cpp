@@ -20,7 +20,9 @@
 #include "quadcheck/core/kernel.hpp"
 #include "quadcheck/core/profile.hpp"
 #include "quadcheck/reports/picture.hpp"
+#include "quadcheck/reports/plot.hpp"
 #include "quadcheck/reports/profiles.hpp"
+#include "quadcheck/reports/report.hpp"
 #include "quadcheck/vectors/generate.hpp"
 #include "quadcheck/vectors/io.hpp"
 
@@ -47,7 +49,8 @@ void generate_default(const std::string& path, std::uint64_t seed) {
 }
 
 // One SVG per camera scene of the vector set: class and t error per pixel,
-// from the judgements of `profile`. Returns the files written, comma-separated.
+// from the judgements of `profile`, drawn by reports/plot/picture.py. Returns
+// the files written, comma-separated.
 std::string draw_pictures(const std::string& dir, const std::string& profile) {
   reports::ImagePicture pic;
   std::ifstream in((fs::path(dir) / ("judgements-" + profile + ".jsonl")).string());
@@ -60,16 +63,13 @@ std::string draw_pictures(const std::string& dir, const std::string& profile) {
     const auto& bits = j.at("vs_exact").at("bits");
     pic.add(*pix, j.at("class").get<std::string>(), bits.at(0).is_number() ? bits.at(0).get<double>() : 32.0);
   }
+  if (pic.scenes().empty()) return {};
+  const std::string data = (fs::path(dir) / ("pictures-" + profile + ".json")).string();
+  qv::AtomicWriter w(data);
+  w.write_line(pic.json("picture-", "-" + profile + ".svg", "quadcheck campaign: ", ", core model under " + profile));
+  w.commit();
   std::string written;
-  for (const auto& scene : pic.scenes()) {
-    std::string file = scene;
-    std::replace(file.begin(), file.end(), '/', '_');
-    const fs::path path = fs::path(dir) / ("picture-" + file + "-" + profile + ".svg");
-    qv::AtomicWriter w(path.string());
-    w.write(pic.svg(scene, "quadcheck campaign: " + scene + ", core model under " + profile));
-    w.commit();
-    written += (written.empty() ? "" : ", ") + path.filename().string();
-  }
+  for (const auto& f : reports::run_plot("picture", data, dir)) written += (written.empty() ? "" : ", ") + f;
   return written;
 }
 
@@ -159,6 +159,10 @@ int run_campaign(const CampaignArgs& a) {
   std::printf("\nResults, judgements and summaries are in %s/", a.out_dir.c_str());
   if (!pictures.empty()) std::printf("; pictures: %s", pictures.c_str());
   std::printf("\n");
+  // Last step: the report of the whole folder (reports/report.hpp).
+  const std::string report_dir = (fs::path(a.out_dir) / "report").string();
+  reports::write_report(reports::campaign_report_inputs(a.out_dir), report_dir);
+  std::printf("Report: %s/index.html\n", report_dir.c_str());
   if (unexplained)
     std::fprintf(stderr, "quadcheck campaign: WARNING: %llu unexplained judgements (an oracle or core bug)\n",
                  static_cast<unsigned long long>(unexplained));
@@ -173,7 +177,7 @@ void register_campaign(CLI::App& app) {
       "campaign", "The main job: generate the default vector set, evaluate it on the core model under "
                   "every profile, summarise hits, misses, branches and profile disagreements, and judge "
                   "each profile's results against the oracle");
-  cmd->add_option("--out-dir,-o", args->out_dir, "Folder for vectors.jsonl, results-PROFILE.jsonl, judgements-PROFILE.jsonl (+ .summary.json), summary.json")
+  cmd->add_option("--out-dir,-o", args->out_dir, "Folder for vectors.jsonl, results-PROFILE.jsonl, judgements-PROFILE.jsonl (+ .summary.json), summary.json, report/ (quadcheck report)")
       ->capture_default_str();
   cmd->add_option("--in,-i", args->in, "Use this vector file instead of generating the default set");
   cmd->add_option("--seed", args->seed, "Seed of the generated default set")->capture_default_str();

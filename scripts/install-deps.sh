@@ -12,6 +12,8 @@ packages=(
   libglm-dev                                 # core/ vector types
   libcli11-dev                               # cli/ (CLI11)
   nlohmann-json3-dev                         # vectors/ (JSON Lines)
+  python3-matplotlib                         # reports/plot (the plots of report, campaign, sweep)
+  chromium                                   # tests/reports: the report page in a headless browser
 )
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi

@@ -3,8 +3,9 @@
 // A vector whose id is "SCENE/rRRcCC" is the ray through pixel (row RR,
 // column CC) of image SCENE (the default set's camera scenes are named so).
 // The picture shows, side by side, each pixel's divergence class and the
-// error bits of its t against the exact-arithmetic kernel, as SVG: a file any
-// browser shows, with no dependency to build it.
+// error bits of its t against the exact-arithmetic kernel. This class only
+// gathers the pixels and writes them as JSON; reports/plot/picture.py draws
+// them with matplotlib (plot.hpp), one SVG per scene.
 #pragma once
 
 #include <map>
@@ -33,8 +34,13 @@ class ImagePicture {
   void add(const PixelId& id, std::string cls, double t_bits);
   // Scenes seen, in name order.
   std::vector<std::string> scenes() const;
-  // The SVG document for one scene; `title` heads it.
-  std::string svg(const std::string& scene, const std::string& title) const;
+  // The pixels of every scene as the JSON text picture.py reads:
+  // {"scenes": [{"name", "file", "title", "rows", "cols",
+  //              "pixels": [[row, col, class, t_bits], ...]}]}
+  // where file is "<prefix><scene with / as _><suffix>" and the title is
+  // `title_prefix` + scene + `title_suffix`.
+  std::string json(const std::string& prefix, const std::string& suffix, const std::string& title_prefix,
+                   const std::string& title_suffix) const;
 
  private:
   std::map<std::string, std::vector<Pixel>> scenes_;
