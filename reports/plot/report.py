@@ -80,7 +80,8 @@ def conditioning(data, out):
         x = np.asarray(cond["measures"][m], dtype=float)
         for f in ("t", "normal"):
             y = np.asarray([np.nan if v is None else v for v in cond["relative_error"][f]], dtype=float)
-            keep = (x > 0) & (y > 0) & np.isfinite(x) & np.isfinite(y)
+            (mlo, mhi), (elo, ehi) = cond["fit_range"]["measure"], cond["fit_range"]["error"]
+            keep = (x >= mlo) & (x <= mhi) & (y >= elo) & (y <= ehi)
             if not keep.any():
                 continue
             pts = ax.scatter(x[keep], y[keep], s=4, alpha=0.4, label=f)
@@ -95,7 +96,7 @@ def conditioning(data, out):
         ax.set_ylabel("relative error")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
-    fig.suptitle("relative error against conditioning, with least-squares log-log lines")
+    fig.suptitle("relative error against conditioning (points in the fit range), least-squares log-log lines")
     save(fig, out, "conditioning.png")
 
 

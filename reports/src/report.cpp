@@ -151,7 +151,10 @@ class JudgementReader {
 
 std::string family_of(const std::string& id) { return id.substr(0, id.find('/')); }
 
-// Least-squares slope of log10 y against log10 x over pairs with both > 0.
+// Least-squares slope of log10 y against log10 x over the pairs inside the
+// fit's range (docs/reports.md).
+constexpr double kFitMeasure[2] = {1e-8, 1e8};
+constexpr double kFitError[2] = {0x1p-60, 1.0};
 struct Fit {
   std::size_t n = 0;
   double slope = nan(), intercept = nan();
@@ -160,7 +163,10 @@ Fit loglog_fit(const std::vector<double>& x, const std::vector<double>& y) {
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   Fit f;
   for (std::size_t k = 0; k < x.size(); ++k) {
-    if (!(x[k] > 0) || !(y[k] > 0) || !std::isfinite(x[k]) || !std::isfinite(y[k])) continue;
+    // The fit's range: bit-pattern vectors (subnormal or huge inputs) would
+    // otherwise decide the slope of the geometric ones.
+    if (!(x[k] >= kFitMeasure[0] && x[k] <= kFitMeasure[1]) || !(y[k] >= kFitError[0] && y[k] <= kFitError[1]))
+      continue;
     const double lx = std::log10(x[k]), ly = std::log10(y[k]);
     sx += lx;
     sy += ly;
@@ -589,7 +595,10 @@ std::vector<std::string> write_report(const ReportInputs& in, const std::string&
     for (double x : pr.rel_error[f]) e.push_back(num(x));
     rel[kFieldNames[f]] = e;
   }
-  pd["conditioning"] = {{"measures", cond}, {"relative_error", rel}, {"fits", fits}};
+  pd["conditioning"] = {{"measures", cond},
+                        {"relative_error", rel},
+                        {"fits", fits},
+                        {"fit_range", {{"measure", kFitMeasure}, {"error", kFitError}}}};
   pd["invsqrt"] = inv;
   pd["profile_differences"] = diffs;
 
@@ -682,7 +691,8 @@ std::vector<std::string> write_report(const ReportInputs& in, const std::string&
   doc.para("Slopes of least-squares lines through log10(relative error) against log10(measure), over " +
            std::to_string(pr.measure[0].size()) +
            " hits: sin_grazing is the sine of the angle between ray and surface, distance is t |d|, double_root is "
-           "|disc| / B^2 (0 at a double root), abs_a is |A|. The controlled measurements are `quadcheck sweep`'s.");
+           "|disc| / B^2 (0 at a double root), abs_a is |A|; pairs with a measure outside [1e-8, 1e8] or a relative "
+           "error outside [2^-60, 1] are left out of the fit. The controlled measurements are `quadcheck sweep`'s.");
   {
     Table t{{"measure", "field", "n", "error slope", "bound slope"}, {}};
     for (const auto& r : fits)

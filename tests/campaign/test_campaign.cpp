@@ -130,7 +130,8 @@ TEST_F(Campaign, OddReadFlipsExactlyTheNormalOfEveryHit) {
   EXPECT_TRUE(found);
 }
 
-// One picture per camera scene, one cell per ray in each of its two panels.
+// One picture per camera scene (drawn by matplotlib from pictures-PROFILE.json),
+// one cell per ray of the scene in its data.
 TEST_F(Campaign, DrawsEveryCameraScene) {
   ASSERT_EQ(rc_, 0);
   std::map<std::string, std::size_t> rays;  // scene -> rays in the vector file
@@ -141,14 +142,17 @@ TEST_F(Campaign, DrawsEveryCameraScene) {
       if (const auto p = quadcheck::reports::parse_pixel_id(v.id)) ++rays[p->scene];
   }
   ASSERT_FALSE(rays.empty());
-  for (const auto& [scene, n] : rays) {
+  const auto data = nlohmann::json::parse(slurp(dir_ / "pictures-intended.json"));
+  ASSERT_EQ(data["scenes"].size(), rays.size());
+  for (const auto& sc : data["scenes"]) {
+    const std::string scene = sc["name"];
+    EXPECT_EQ(sc["pixels"].size(), rays[scene]) << scene;
     const fs::path svg = dir_ / ("picture-" + scene + "-intended.svg");
+    EXPECT_EQ(sc["file"], svg.filename().string());
     ASSERT_TRUE(fs::exists(svg)) << svg;
     const std::string text = slurp(svg);
-    EXPECT_EQ(text.rfind("<svg", 0), 0u);
-    std::size_t cells = 0;
-    for (auto at = text.find("<title>r"); at != std::string::npos; at = text.find("<title>r", at + 1)) ++cells;
-    EXPECT_EQ(cells, 2 * n) << scene;
+    EXPECT_NE(text.find("<svg"), std::string::npos);
+    EXPECT_NE(text.find("</svg>"), std::string::npos);
   }
 }
 
