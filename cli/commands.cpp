@@ -32,6 +32,7 @@ void register_all(CLI::App& app) {
   register_invsqrt(app);
   register_bounds(app);
   register_report(app);
+  register_sweep(app);
 }
 
 }  // namespace quadcheck::cli

@@ -29,5 +29,6 @@ void register_campaign(CLI::App& app);
 void register_invsqrt(CLI::App& app);
 void register_bounds(CLI::App& app);
 void register_report(CLI::App& app);
+void register_sweep(CLI::App& app);
 
 }  // namespace quadcheck::cli
