@@ -61,7 +61,7 @@ double parameter(Kind k, int i, int n) {
     case Kind::kDoubleRoot: return std::ldexp(1.0, -(2 + i));         // h = 2^-2 ..
     case Kind::kNearPlanar: return std::ldexp(1.0, -(4 + 2 * i));     // alpha = 2^-4 ..
     case Kind::kNearEps: return std::ldexp(1.0, -(2 + 2 * i));        // delta = 2^-2 ..
-    case Kind::kNearCap: return std::ldexp(1.0, -(8 + 2 * i));        // delta = 2^-8 ..
+    case Kind::kNearCap: return std::ldexp(1.0, -(3 + 3 * i));        // delta = 2^-3 ..
   }
   return 0;
 }
@@ -124,8 +124,9 @@ qv::Vector make(Kind k, double p, qv::Rng& r) {
       const std::array<float, 3> c{static_cast<float>(std::round(r.uniform(-16, 16)) / 4),
                                    static_cast<float>(std::round(r.uniform(-16, 16)) / 4),
                                    static_cast<float>(std::round(r.uniform(-16, 16)) / 4)};
+      // h jittered in [p, 2p): a power of two would make every rounding exact.
       const double L = r.uniform(64, 128);
-      return one(sphere(c, 1), {c[0] - L, c[1] + 1 - p, c[2]}, {1, 0, 0});
+      return one(sphere(c, 1), {c[0] - L, c[1] + 1 - p * r.uniform(1, 2), c[2]}, {1, 0, 0});
     }
     case Kind::kNearPlanar: {
       // p |x|^2 - x + 1 = 0: the plane x = 1 bent by p; ray from near the
@@ -148,10 +149,12 @@ qv::Vector make(Kind k, double p, qv::Rng& r) {
       return one(sphere({0, 0, 0}, 1), o, d);
     }
     case Kind::kNearCap: {
-      // Sphere of radius 1 on the x axis; ray from the origin along +x,
-      // the hit at cap (1 +- p'), p' in [p/2, 3p/2].
+      // Sphere of radius R = cap on the x axis (a radius comparable to the
+      // distance keeps its float coefficients meaningful); ray from near the
+      // origin along +x, the hit at cap (1 +- p'), p' in [p/2, 3p/2].
       const double t = qo::kCap * (1 + (r.coin() ? 1 : -1) * p * r.uniform(0.5, 1.5));
-      return one(sphere({static_cast<float>(t + 1), 0, 0}, 1), {0, r.uniform(-0.1, 0.1), 0}, {1, 0, 0});
+      return one(sphere({static_cast<float>(t + qo::kCap), 0, 0}, qo::kCap), {0, r.uniform(-0.1, 0.1), 0},
+                 {1, 0, 0});
     }
   }
   return {};
