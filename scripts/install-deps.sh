@@ -12,6 +12,8 @@ packages=(
   libglm-dev                                 # core/ vector types
   libcli11-dev                               # cli/ (CLI11)
   nlohmann-json3-dev                         # vectors/ (JSON Lines)
+  python3                                    # hw/ tests (hw/pynq, compare.py); configure fails without it
+  tcl                                        # hw/ tests: tclsh runs csim.tcl in the vitis_hls stand-in
   python3-matplotlib                         # reports/plot (the plots of report, campaign, sweep)
   chromium                                   # tests/reports: the report page in a headless browser
 )
