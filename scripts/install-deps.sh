@@ -16,6 +16,8 @@ packages=(
   python3                                    # hw/ tests (hw/pynq, compare.py); configure fails without it
   tcl                                        # hw/ tests: tclsh runs csim.tcl in the vitis_hls stand-in
   jq zip unzip                               # scripts/nightly.sh (summaries), fuzz/ossfuzz_test.sh (seed zips)
+  python3-matplotlib                         # reports/plot (the plots of report, campaign, sweep)
+  chromium                                   # tests/reports: the report page in a headless browser
 )
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
