@@ -16,6 +16,7 @@
 #include "quadcheck/core/kernel.hpp"
 #include "quadcheck/core/profile.hpp"
 #include "quadcheck/oracle/oracle.hpp"
+#include "quadcheck/vectors/digest.hpp"
 #include "quadcheck/vectors/io.hpp"
 
 namespace quadcheck::cli {
@@ -94,6 +95,7 @@ int run_eval(const EvalArgs& a) {
   qv::VectorReader reader(a.in);
   nlohmann::ordered_json params;
   params["input"] = a.in;
+  params["input_digest"] = qv::file_digest(a.in);
   params["backend"] = a.backend;
   params["profile"] = be->uses_profile ? setup.profile_name : "";
   if (be->uses_profile) params["profile_spec"] = core::to_spec(*prof);

@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "progress.hpp"
+#include "quadcheck/gate/gate_set.hpp"
 #include "quadcheck/vectors/generate.hpp"
 #include "quadcheck/vectors/io.hpp"
 
@@ -15,6 +16,7 @@ struct GenArgs {
   std::string out;
   std::uint64_t seed = 1;
   std::string family = "default";
+  std::string set;  // --set gate: the gate set (gate/gate_set.hpp)
   std::string rays = "camera";
   std::int64_t count = 400;
   int quads_per_vector = 1;
@@ -25,6 +27,16 @@ struct GenArgs {
 
 int run_gen(const GenArgs& a) {
   namespace qv = quadcheck::vectors;
+  if (!a.set.empty()) {
+    if (a.set != "gate") throw std::runtime_error("quadcheck gen: unknown set \"" + a.set + "\" (known: gate)");
+    if (a.surface_options_given || a.family != "default")
+      throw std::runtime_error("quadcheck gen: --set gate takes only --out and --seed");
+    const gate::GateSet set = gate::make_gate_set(a.seed);
+    qv::VectorWriter w(a.out, qv::make_provenance("vectors", "gate", a.seed, gate::gate_set_params_json(set, a.seed)));
+    for (const auto& v : set.vectors) w.write(v);
+    w.commit();
+    return kExitOk;
+  }
   const qv::Family* fam = qv::find_family(a.family);
   if (!fam) throw std::runtime_error("quadcheck gen: unknown family \"" + a.family + "\"");
   if (fam->name == "default" && a.surface_options_given)
@@ -77,6 +89,8 @@ void register_gen(CLI::App& app) {
                   "Seed of the random parts (unsigned 64-bit); the same seed gives the same vectors")
       ->capture_default_str();
   cmd->add_option("--family", args->family, "Generator family (see below)")->capture_default_str();
+  cmd->add_option("--set", args->set,
+                  "gate: the release gate set (deterministic, seeded, at most 20000 vectors; docs/gate.md)");
   CLI::Option* opts[] = {
       cmd->add_option("--rays", args->rays, "Ray kind (see below)")->capture_default_str(),
       cmd->add_option("--count", args->count, "Number of vectors")->capture_default_str(),

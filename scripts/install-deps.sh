@@ -12,6 +12,8 @@ packages=(
   libglm-dev                                 # core/ vector types
   libcli11-dev                               # cli/ (CLI11)
   nlohmann-json3-dev                         # vectors/ (JSON Lines)
+  libssl-dev                                 # vectors/ (SHA-256 digest of vector files)
+  libtomlplusplus-dev                        # gate/ (gate policy files, TOML)
 )
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi

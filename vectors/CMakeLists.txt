@@ -5,4 +5,7 @@ add_library(quadcheck::vectors ALIAS quadcheck_vectors)
 target_include_directories(quadcheck_vectors PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(quadcheck_vectors PUBLIC quadcheck::core
                       PRIVATE nlohmann_json::nlohmann_json glm::glm quadcheck_warnings)
+# digest.cpp: SHA-256 of vector files (OpenSSL's libcrypto)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+target_link_libraries(quadcheck_vectors PRIVATE OpenSSL::Crypto)
 target_compile_definitions(quadcheck_vectors PRIVATE QUADCHECK_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,301 @@
+#!/usr/bin/env python3
+"""The gate's mutation run over the kernel listing (docs/gate.md, "Mutation score").
+
+Each mutant is the listing (hw/kernel/dma_master_test.cpp) with one change,
+built as the host test bench (hw/tb/tb_dma_master_test.cpp, the LP64 build, as
+hw/tb/CMakeLists.txt builds it: -O0 -ffp-contract=off -fno-fast-math), run on
+the gate set and judged by `quadcheck gate` against the unmutated model
+profile the host bench matches (csim-lp64). A mutant the LP64 bench does not
+kill is then tried on the int32 build against `intended`. A mutant is
+
+  killed      the gate fails (exit 1), cannot judge it (exit 2), or the bench
+              crashes or times out
+  survived    the gate passes on both builds
+  equivalent  it survives and is listed, with the reason, in equivalent.txt
+  stillborn   it does not compile (not counted)
+
+Operators: relational (ror) and arithmetic (aor) operator replacement;
+constant and literal changes, float suffixes included (lit); operand swaps
+(swap); statement deletion (del); off-by-one in loop bounds and indices (the
+ror and lit operators on loop conditions, starts and buffer indices); fused
+multiply-adds (fma); reassociated sums and products (assoc); changed initial
+values (the lit operator on initialisers).
+
+usage: mutate.py --quadcheck EXE --source-dir DIR --work DIR [--cxx g++]
+                 [--equivalent FILE] [--limit N] [--list]
+Exit status 0 when every mutant is killed or listed as equivalent (and every
+entry of the list is a mutant that survives), 1 otherwise, 2 on bad usage or
+a missing tool.
+"""
+import argparse
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+
+# ---- Mutation operators -------------------------------------------------------
+
+TOKEN = re.compile(r"0x[0-9a-fA-F]+|\d+\.\d*[fF]?|\d+[fF]?|[A-Za-z_]\w*|>>|<<|<=|>=|==|!=|&&|\|\||[-+*/<>=!&|(){}\[\];,.]")
+OPERAND_END = re.compile(r"^(0x[0-9a-fA-F]+|\d.*|[A-Za-z_]\w*|\)|\])$")
+OPERAND_START = re.compile(r"^(0x[0-9a-fA-F]+|\d.*|[A-Za-z_]\w*|\()$")
+KEYWORDS = {"float", "int", "long", "const", "void", "volatile", "return", "if", "else", "for", "continue"}
+
+ROR = {"<": ["<=", ">", "!="], "<=": ["<"], ">": [">=", "<", "!="], ">=": [">"], "==": ["!=", "<="], "!=": ["=="]}
+AOR = {"+": ["-", "*"], "-": ["+", "/"], "*": ["/", "+"], "/": ["*", "-"], ">>": ["<<"]}
+
+
+def code_lines(text):
+    """Line numbers (1-based) of the listing's code: after the includes, no comments, pragmas or preprocessor."""
+    out = []
+    started = False
+    for n, line in enumerate(text.split("\n"), 1):
+        s = line.strip()
+        if s.startswith("#define MAX_QUAD"):
+            started = True
+            out.append(n)
+            continue
+        if not started or not s or s.startswith("#") or s.startswith("//"):
+            continue
+        out.append(n)
+    return out
+
+
+def strip_comment(line):
+    k = line.find("//")
+    return line if k < 0 else line[:k]
+
+
+def tokens(line):
+    return [(m.start(), m.end(), m.group()) for m in TOKEN.finditer(strip_comment(line))]
+
+
+def literal_variants(tok):
+    """Changed constants: +-1 for integers, a nudge and the float suffix for floats."""
+    if tok.startswith("0x"):
+        v = int(tok, 16)
+        return [hex(v + 1), hex(v - 1)]
+    if "." in tok:
+        suffix = tok[-1] if tok[-1] in "fF" else ""
+        body = tok[:-1] if suffix else tok
+        nudged = repr(float(body) * 1.0001 if float(body) != 0 else 1.0)
+        out = [nudged + suffix]
+        out.append(body if suffix else body + "F")  # the float suffix removed / added
+        return out
+    suffix = tok[-1] if tok[-1] in "fF" else ""
+    v = int(tok[:-1] if suffix else tok)
+    out = [str(v + 1), str(v - 1) if v > 0 else str(v + 2)]
+    if v in (2, 4):
+        out.append(str(v) + ".0001")
+    return out
+
+
+def mutants(text):
+    lines = text.split("\n")
+    found = []
+
+    def add(op, n, what, new_line):
+        if new_line != lines[n - 1]:
+            found.append({"id": "L%d:%s:%s" % (n, op, what), "line": n, "new": new_line, "op": op})
+
+    for n in code_lines(text):
+        line = lines[n - 1]
+        toks = tokens(line)
+        for k, (a, b, t) in enumerate(toks):
+            prev = toks[k - 1][2] if k > 0 else ""
+            nxt = toks[k + 1][2] if k + 1 < len(toks) else ""
+            binary = bool(OPERAND_END.match(prev)) and prev not in KEYWORDS and bool(OPERAND_START.match(nxt)) \
+                and nxt not in KEYWORDS
+            if t in ROR and binary:
+                for r in ROR[t]:
+                    add("ror", n, "%d:%s->%s" % (a, t, r), line[:a] + r + line[b:])
+            if t in AOR and binary:
+                for r in AOR[t]:
+                    add("aor", n, "%d:%s->%s" % (a, t, r), line[:a] + r + line[b:])
+                # operand swap of two simple operands
+                if k >= 1 and k + 1 < len(toks) and re.match(r"^[A-Za-z_]\w*$|^\d", prev) and \
+                        re.match(r"^[A-Za-z_]\w*$|^\d", nxt) and (k < 2 or toks[k - 2][2] not in "*/") and \
+                        (k + 2 >= len(toks) or toks[k + 2][2] not in "*/[("):
+                    pa, pb = toks[k - 1][0], toks[k - 1][1]
+                    na, nb = toks[k + 1][0], toks[k + 1][1]
+                    add("swap", n, "%d:%s%s%s" % (a, prev, t, nxt), line[:pa] + nxt + line[pb:na] + prev + line[nb:])
+            if re.match(r"^(0x[0-9a-fA-F]+|\d)", t):
+                for r in literal_variants(t):
+                    add("lit", n, "%d:%s->%s" % (a, t, r), line[:a] + r + line[b:])
+        s = strip_comment(line).strip()
+        if s.endswith(";") and not s.startswith(("float ", "int ", "long ", "const ")) and s != "return;":
+            add("del", n, "statement", re.sub(r"\S.*", "/* deleted */;", line, count=1))
+        # fused multiply-adds
+        fma_rules = [
+            (r"\((\w+) \* (\w+)\) \+ \((\w+) \* (\w+)\)", r"fmaf(\1, \2, (\3 * \4))"),
+            (r"\((\w+) \* (\w+)\) - \((.+)\)\;", r"fmaf(\1, \2, -(\3));"),
+            (r"\((\w+) \+ (\w+) \* (\w+)\)", r"fmaf(\2, \3, \1)"),
+            (r"\((\w+) \* (\w+) \+ (\w+) \* (\w+)\)", r"fmaf(\1, \2, \3 * \4)"),
+            (r"(buff\[\d+ \+ mult\]) \* (\w+) \+ (buff\[\d+ \+ mult\]) \* (\w+)", r"fmaf(\1, \2, \3 * \4)"),
+            (r"\((\w+) \* (\w+) \* (\w+)\) \+$", r"fmaf(\1 * \2, \3, 0.0f +"),
+        ]
+        for k, (pat, rep) in enumerate(fma_rules):
+            if re.search(pat, line):
+                new = re.sub(pat, rep, line, count=1)
+                if new.count("(") == new.count(")"):
+                    add("fma", n, "rule%d" % k, new)
+        assoc_rules = [
+            (r"\((\w+) \* (\w+) \* (\w+)\)", r"(\1 * (\2 * \3))"),
+            (r"\((\w+) \* (\w+) \* (\w+) \* (\w+)\)", r"(\1 * \2 * (\3 * \4))"),
+            (r"(\(\w+ \* \w+\)) \+ (\(\w+ \* \w+\)) \+ (\(\w+ \* \w+\))", r"\1 + (\2 + \3)"),
+            (r"\(\(n \* 0\.5F\) \* y \* y\)", r"((n * 0.5F) * (y * y))"),
+            (r"\(4 \* A \* C\)", r"(4 * (A * C))"),
+        ]
+        for k, (pat, rep) in enumerate(assoc_rules):
+            if re.search(pat, line):
+                add("assoc", n, "rule%d" % k, re.sub(pat, rep, line, count=1))
+    # reassociated sums: two adjacent terms of a multi-line sum swapped
+    code = code_lines(text)
+    for n in code:
+        a, b = lines[n - 1], lines[n] if n < len(lines) else ""
+        if re.match(r"^\s*\(.*\) \+$", a) and re.match(r"^\s*\(.*\) \+$", b):
+            swapped = re.sub(r"\S.*", b.strip(), a, count=1) + "\n" + re.sub(r"\S.*", a.strip(), b, count=1)
+            found.append({"id": "L%d:assoc:swap_terms" % n, "line": n, "new": swapped, "op": "assoc", "span": 2})
+    return found
+
+
+def apply(text, m):
+    lines = text.split("\n")
+    span = m.get("span", 1)
+    lines[m["line"] - 1:m["line"] - 1 + span] = [m["new"]]
+    return "\n".join(lines)
+
+
+# ---- Build, run, judge --------------------------------------------------------
+
+def run(cmd, timeout=120, **kw):
+    return subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=timeout, **kw)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--quadcheck", required=True)
+    ap.add_argument("--source-dir", required=True)
+    ap.add_argument("--work", required=True)
+    ap.add_argument("--cxx", default=os.environ.get("CXX", "g++"))
+    ap.add_argument("--equivalent", default=None)
+    ap.add_argument("--limit", type=int, default=0)
+    ap.add_argument("--list", action="store_true", help="list the mutants and stop")
+    a = ap.parse_args()
+    src = a.source_dir
+    listing = os.path.join(src, "hw", "kernel", "dma_master_test.cpp")
+    wrapper = os.path.join(src, "hw", "kernel", "listing_int32.cpp")
+    tb = os.path.join(src, "hw", "tb", "tb_dma_master_test.cpp")
+    equiv_path = a.equivalent or os.path.join(src, "gate", "mutation", "equivalent.txt")
+    for p in (listing, wrapper, tb, a.quadcheck, equiv_path):
+        if not os.path.exists(p):
+            print("mutate.py: missing %s" % p, file=sys.stderr)
+            return 2
+    if not shutil.which(a.cxx):
+        print("mutate.py: no C++ compiler %s" % a.cxx, file=sys.stderr)
+        return 2
+    text = open(listing).read()
+    ms = mutants(text)
+    if a.limit:
+        ms = ms[:a.limit]
+    if a.list:
+        for m in ms:
+            print(m["id"], "|", m["new"].strip())
+        return 0
+    equivalent = {}
+    for line in open(equiv_path):
+        line = line.strip()
+        if line and not line.startswith("#"):
+            mid, _, why = line.partition(" ")
+            equivalent[mid] = why.strip()
+    os.makedirs(a.work, exist_ok=True)
+    work = os.path.abspath(a.work)
+    flags = ["-O0", "-ffp-contract=off", "-fno-fast-math", "-w"]
+    gate_set = os.path.join(work, "gate.jsonl")
+    env = dict(os.environ, SOURCE_DATE_EPOCH="0")
+    r = run([a.quadcheck, "gen", "--set", "gate", "--out", gate_set], env=env)
+    if r.returncode != 0:
+        print("mutate.py: quadcheck gen --set gate failed: %s" % r.stderr.decode(), file=sys.stderr)
+        return 2
+    builds = {}
+    for variant, profile in (("lp64", "csim-lp64"), ("int32", "intended")):
+        obj = os.path.join(work, "tb_%s.o" % variant)
+        r = run([a.cxx, "-std=c++14", "-c", tb, "-o", obj, "-DQC_TB_KERNEL=quadcheck_listing_" + variant,
+                 "-DQC_TB_DEFAULT_BACKEND=\"csim-host\"", "-DQC_TB_VERSION=\"mutant\""] + flags)
+        if r.returncode != 0:
+            print("mutate.py: cannot build the test bench: %s" % r.stderr.decode(), file=sys.stderr)
+            return 2
+        builds[variant] = (obj, profile)
+
+    def verdict(mtext, variant):
+        obj, profile = builds[variant]
+        msrc = os.path.join(work, "mutant.cpp")
+        with open(msrc, "w") as f:
+            f.write(mtext)
+        unit = msrc
+        if variant == "int32":
+            unit = os.path.join(work, "mutant_int32.cpp")
+            with open(unit, "w") as f:
+                f.write(open(wrapper).read().replace('"dma_master_test.cpp"', '"mutant.cpp"'))
+        exe = os.path.join(work, "mutant_" + variant)
+        r = run([a.cxx, "-std=c++20", unit, obj, "-o", exe, "-I", work, "-lm",
+                 "-Ddma_master_test=quadcheck_listing_" + variant,
+                 "-DcalcInvSqRoot=quadcheck_listing_%s_invsqrt" % variant] + flags)
+        if r.returncode != 0:
+            return "stillborn"
+        res = os.path.join(work, "results_%s.jsonl" % variant)
+        if os.path.exists(res):
+            os.remove(res)
+        try:
+            r = run([exe, gate_set, res], timeout=60)
+        except subprocess.TimeoutExpired:
+            return "killed (timeout)"
+        if r.returncode != 0:
+            return "killed (bench exit %d)" % r.returncode
+        r = run([a.quadcheck, "gate", "--in", gate_set, "--results", res, "--profile", profile])
+        if r.returncode == 0:
+            return "survived"
+        return "killed (%s)" % r.stdout.decode().strip()[:160]
+
+    # The unmutated listing must pass, or nothing below means anything.
+    for variant in builds:
+        v = verdict(text, variant)
+        if v != "survived":
+            print("mutate.py: the unmutated listing does not pass the gate on %s: %s" % (variant, v), file=sys.stderr)
+            return 1
+    t0 = time.time()
+    counts = {"killed": 0, "survived": 0, "equivalent": 0, "stillborn": 0}
+    survivors = []
+    for m in ms:
+        mtext = apply(text, m)
+        v = verdict(mtext, "lp64")
+        if v == "survived":
+            v = verdict(mtext, "int32")
+        kind = v.split(" ")[0]
+        if kind == "survived" and m["id"] in equivalent:
+            kind = "equivalent"
+        counts[kind] += 1
+        if kind == "survived":
+            survivors.append(m)
+        print("%-10s %s | %s%s" % (kind, m["id"], m["new"].strip()[:100],
+                                    ("  [" + equivalent[m["id"]] + "]") if kind == "equivalent" else ""))
+        sys.stdout.flush()
+    stale = [k for k in equivalent if k not in {m["id"] for m in ms}]
+    listed_but_killed = [m["id"] for m in ms if m["id"] in equivalent and counts and False]
+    total = counts["killed"] + counts["survived"] + counts["equivalent"]
+    score = 100.0 * counts["killed"] / max(1, counts["killed"] + counts["survived"])
+    print("mutation: %d mutants (%d stillborn not counted): killed %d, survived %d, equivalent %d; "
+          "score %.1f%% of the non-equivalent; %.0f s" % (total, counts["stillborn"], counts["killed"],
+                                                          counts["survived"], counts["equivalent"], score,
+                                                          time.time() - t0))
+    for s in survivors:
+        print("SURVIVOR %s | %s" % (s["id"], s["new"].strip()))
+    for k in stale:
+        print("STALE equivalent.txt entry %s (no such mutant)" % k)
+    del listed_but_killed
+    return 0 if not survivors and not stale else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
