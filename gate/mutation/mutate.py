@@ -114,7 +114,9 @@ def mutants(text):
                 for r in AOR[t]:
                     add("aor", n, "%d:%s->%s" % (a, t, r), line[:a] + r + line[b:])
                 # operand swap of two simple operands
-                if k >= 1 and k + 1 < len(toks) and re.match(r"^[A-Za-z_]\w*$|^\d", prev) and \
+                ints = {"mult", "x", "MAX_QUAD", "num_quads", "success_index"}
+                int_operand = prev in ints or nxt in ints or re.match(r"^\d+$", prev) or re.match(r"^\d+$", nxt)
+                if not int_operand and k >= 1 and k + 1 < len(toks) and re.match(r"^[A-Za-z_]\w*$|^\d", prev) and \
                         re.match(r"^[A-Za-z_]\w*$|^\d", nxt) and (k < 2 or toks[k - 2][2] not in "*/") and \
                         (k + 2 >= len(toks) or toks[k + 2][2] not in "*/[("):
                     pa, pb = toks[k - 1][0], toks[k - 1][1]
@@ -212,6 +214,10 @@ def main():
     os.makedirs(a.work, exist_ok=True)
     work = os.path.abspath(a.work)
     flags = ["-O0", "-ffp-contract=off", "-fno-fast-math", "-w"]
+    # A private copy of quadcheck: a rebuild during the run must not change the judge.
+    qc = os.path.join(work, "quadcheck")
+    shutil.copy2(a.quadcheck, qc)
+    a.quadcheck = qc
     gate_set = os.path.join(work, "gate.jsonl")
     env = dict(os.environ, SOURCE_DATE_EPOCH="0")
     r = run([a.quadcheck, "gen", "--set", "gate", "--out", gate_set], env=env)

@@ -356,6 +356,13 @@ void section_eps_cap(Builder& b) {
     boundary_root(b, "eps_t1", d, target, true, 4.0, 1.0F);
     boundary_root(b, "eps_t1", d + "_h", target, true, 2.5, 1.3F);
   }
+  // Roots exactly at float(0.0008) (below the double 0.0008: the t1 test is where
+  // eps=double and eps=float part), more often.
+  const std::pair<float, double> more[] = {{1.9F, 2.5}, {0.45F, 5.0}, {3.3F, 8.0}, {0.031F, 3.5}};
+  for (const auto& [h, ratio] : more) {
+    boundary_root(b, "eps_t0", "t=" + hex(f) + "_h" + hex(h), f, false, ratio, h);
+    boundary_root(b, "eps_t1", "t=" + hex(f) + "_h" + hex(h), f, true, ratio, h);
+  }
   const float cap = core::kInitialTFinal;  // 1000000.125
   for (int k = -2; k <= 2; ++k) {
     const float target = step_ulps(cap, k);

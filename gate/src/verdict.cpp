@@ -1,6 +1,7 @@
 // The gate's verdict (verdict.hpp): pairing, per-vector checks, reports.
 #include "quadcheck/gate/verdict.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <unordered_map>
 
@@ -48,13 +49,22 @@ std::string check(const qv::Vector& v, const qv::Result& r, const core::Output& 
                               ", expected " + qv::format_bits(bits(model.words[first]));
   if (req.policy.compare == Policy::Compare::kBitwise) return differs;
 
+  // The judge classes a result whose words are not the model's as
+  // backend_mismatch; its rounding class here is decided against the exact
+  // reference (a): agrees_exactly when its words are (a)'s, rounding_only
+  // when its hit and index are (a)'s, else backend_mismatch.
   oracle::Options opt;
   opt.profile = req.profile;
   const oracle::Judgement j = oracle::judge(v, r, opt);
   const qv::Result mine = qv::core_result(r.id, model, core::profile_name(req.profile));
   const oracle::Judgement jm = oracle::judge(v, mine, opt);
-  ++out.per_class[oracle::class_name(j.cls)];
-  const std::string rounding = oracle::class_name(j.rounding);
+  bool exact = true;
+  for (std::size_t k = 0; k < 8; ++k) exact = exact && bits(r.words[k]) == bits(j.exact_kernel.words[k]);
+  const std::string rounding = exact ? oracle::class_name(oracle::Class::kAgreesExactly)
+                               : j.vs_exact.hit_agrees && j.vs_exact.index_agrees
+                                   ? oracle::class_name(oracle::Class::kRoundingOnly)
+                                   : oracle::class_name(oracle::Class::kBackendMismatch);
+  ++out.per_class[rounding];
   if (!req.policy.allow.count(rounding)) return differs + "; class " + rounding + " not allowed";
   if (j.geometry != jm.geometry)
     return differs + "; geometry class " + oracle::class_name(j.geometry) + ", the model's is " +
@@ -132,7 +142,7 @@ Verdict run_gate(const GateRequest& req) {
 
   std::vector<bool> seen(vecs.size(), false);
   qv::Result r;
-  std::size_t n = 0;
+  std::size_t n = 0, next = 0;  // next: the vector the next result should be
   auto structure = [&](const std::string& what) {
     if (out.structure_problem.empty()) out.structure_problem = what;
   };
@@ -145,9 +155,12 @@ Verdict run_gate(const GateRequest& req) {
       continue;
     }
     const std::size_t k = it->second;
-    if (k != pos)
+    // A jump ahead (k > next) is either a missing id (found at the end) or
+    // the first half of a reordering (found when the skipped id comes).
+    if (k < next)
       structure(req.results + ":" + std::to_string(rr.line()) + ": id \"" + r.id + "\" out of order (vector " +
                 std::to_string(k + 1) + " of " + req.vectors + ", result " + std::to_string(pos + 1) + ")");
+    next = std::max(next, k + 1);
     seen[k] = true;
     const qv::Vector& v = vecs[k];
     const core::Output model = core::evaluate(v.input(), req.profile);

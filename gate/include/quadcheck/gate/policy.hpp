@@ -17,7 +17,9 @@
 //   max_ulps_normal = 64
 //
 // In "classes" mode a vector whose words are not the model's passes when its
-// status is the model's, the oracle classes its rounding as an allowed class,
+// status is the model's, its class against the oracle's exact reference (a)
+// is allowed (agrees_exactly: the words are (a)'s; rounding_only: the hit and
+// the index are (a)'s; anything else is backend_mismatch),
 // its geometry class is the model's own (no geometry divergence beyond the
 // model's), and each field's distance from the model's words is within its
 // limit. Unknown keys, tables or values are errors.
