@@ -20,7 +20,7 @@ if(QUADCHECK_BUILD_TESTS)
     add_test(NAME gate_mutation
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mutation/mutate.py
         --quadcheck $<TARGET_FILE:quadcheck> --source-dir ${PROJECT_SOURCE_DIR}
-        --work ${CMAKE_CURRENT_BINARY_DIR}/mutation --cxx ${CMAKE_CXX_COMPILER})
+        --work ${CMAKE_CURRENT_BINARY_DIR}/mutation --cxx ${CMAKE_CXX_COMPILER} --cc gcc)
   else()
     # Fails loudly: the run needs Python 3.
     add_test(NAME gate_mutation COMMAND ${CMAKE_COMMAND} -E echo "gate_mutation needs Python 3 (not found)")

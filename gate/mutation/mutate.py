@@ -181,6 +181,7 @@ def main():
     ap.add_argument("--source-dir", required=True)
     ap.add_argument("--work", required=True)
     ap.add_argument("--cxx", default=os.environ.get("CXX", "g++"))
+    ap.add_argument("--cc", default=os.environ.get("CC", "gcc"), help="C compiler for the mutants")
     ap.add_argument("--equivalent", default=None)
     ap.add_argument("--limit", type=int, default=0)
     ap.add_argument("--list", action="store_true", help="list the mutants and stop")
@@ -194,9 +195,10 @@ def main():
         if not os.path.exists(p):
             print("mutate.py: missing %s" % p, file=sys.stderr)
             return 2
-    if not shutil.which(a.cxx):
-        print("mutate.py: no C++ compiler %s" % a.cxx, file=sys.stderr)
-        return 2
+    for tool in (a.cxx, a.cc):
+        if not shutil.which(tool):
+            print("mutate.py: no compiler %s" % tool, file=sys.stderr)
+            return 2
     text = open(listing).read()
     ms = mutants(text)
     if a.limit:
@@ -214,6 +216,15 @@ def main():
     os.makedirs(a.work, exist_ok=True)
     work = os.path.abspath(a.work)
     flags = ["-O0", "-ffp-contract=off", "-fno-fast-math", "-w"]
+    # The listing is C: each mutant is compiled as C (-x c, about five times
+    # faster than as C++, whose <math.h> pulls in <cmath>); its arithmetic is
+    # the same (sqrt of a float is correctly rounded either way), and the
+    # unmutated C build must pass the gate before any mutant counts. The test
+    # bench (C++14) sees the kernel through an extern "C" declaration.
+    shim = os.path.join(work, "kernel_c.h")
+    with open(shim, "w") as f:
+        f.write('extern "C" void qc_mut_kernel(volatile float* arr, int num_quads);\n')
+    cc = a.cc
     # A private copy of quadcheck: a rebuild during the run must not change the judge.
     qc = os.path.join(work, "quadcheck")
     shutil.copy2(a.quadcheck, qc)
@@ -227,7 +238,7 @@ def main():
     builds = {}
     for variant, profile in (("lp64", "csim-lp64"), ("int32", "intended")):
         obj = os.path.join(work, "tb_%s.o" % variant)
-        r = run([a.cxx, "-std=c++14", "-c", tb, "-o", obj, "-DQC_TB_KERNEL=quadcheck_listing_" + variant,
+        r = run([a.cxx, "-std=c++14", "-c", tb, "-o", obj, "-include", shim, "-DQC_TB_KERNEL=qc_mut_kernel",
                  "-DQC_TB_DEFAULT_BACKEND=\"csim-host\"", "-DQC_TB_VERSION=\"mutant\""] + flags)
         if r.returncode != 0:
             print("mutate.py: cannot build the test bench: %s" % r.stderr.decode(), file=sys.stderr)
@@ -236,18 +247,21 @@ def main():
 
     def verdict(mtext, variant):
         obj, profile = builds[variant]
-        msrc = os.path.join(work, "mutant.cpp")
+        msrc = os.path.join(work, "mutant.c")
         with open(msrc, "w") as f:
             f.write(mtext)
         unit = msrc
         if variant == "int32":
-            unit = os.path.join(work, "mutant_int32.cpp")
+            unit = os.path.join(work, "mutant_int32.c")
             with open(unit, "w") as f:
-                f.write(open(wrapper).read().replace('"dma_master_test.cpp"', '"mutant.cpp"'))
+                f.write(open(wrapper).read().replace('"dma_master_test.cpp"', '"mutant.c"'))
         exe = os.path.join(work, "mutant_" + variant)
-        r = run([a.cxx, "-std=c++20", unit, obj, "-o", exe, "-I", work, "-lm",
-                 "-Ddma_master_test=quadcheck_listing_" + variant,
-                 "-DcalcInvSqRoot=quadcheck_listing_%s_invsqrt" % variant] + flags)
+        mobj = os.path.join(work, "mutant_%s.o" % variant)
+        r = run([cc, "-x", "c", "-std=c99", "-c", unit, "-o", mobj, "-I", work, "-Ddma_master_test=qc_mut_kernel",
+                 "-DcalcInvSqRoot=qc_mut_invsqrt"] + flags)
+        if r.returncode != 0:
+            return "stillborn"
+        r = run([a.cxx, obj, mobj, "-o", exe, "-lm"])
         if r.returncode != 0:
             return "stillborn"
         res = os.path.join(work, "results_%s.jsonl" % variant)
