@@ -184,6 +184,7 @@ def main():
     ap.add_argument("--cc", default=os.environ.get("CC", "gcc"), help="C compiler for the mutants")
     ap.add_argument("--equivalent", default=None)
     ap.add_argument("--limit", type=int, default=0)
+    ap.add_argument("--ids", default="", help="comma-separated mutant ids: run only these")
     ap.add_argument("--list", action="store_true", help="list the mutants and stop")
     a = ap.parse_args()
     src = a.source_dir
@@ -201,6 +202,9 @@ def main():
             return 2
     text = open(listing).read()
     ms = mutants(text)
+    if a.ids:
+        wanted = set(x for x in a.ids.split(",") if x)
+        ms = [m for m in ms if m["id"] in wanted]
     if a.limit:
         ms = ms[:a.limit]
     if a.list:

@@ -5,9 +5,9 @@
 // purposes (docs/gate.md lists them with their constructions):
 //   num_quads, slot, tie, zero_candidate       the count, slots and the scan
 //   a_zero, disc_zero, eps_t0, eps_t1, cap     each decision at its boundary, +-1 float
-//   sep_read, sep_sub, sep_nan, sep_eps        platform options told apart
+//   sep_nan, sep_sub (and eps_t1, a_zero, ...)  platform options told apart
 //   word_ray, word_coef, word_out              every input word observably used
-//   order                                      reassociated / fused operations change a word
+//   order                                      a fused or reassociated evaluation changes a value
 //   hard                                       hard cases of the existing families
 // Every vector is replayed through the model before it is kept: a vector
 // that does not discriminate what its purpose claims is dropped (counted).
