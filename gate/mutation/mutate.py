@@ -46,6 +46,26 @@ ROR = {"<": ["<=", ">", "!="], "<=": ["<"], ">": [">=", "<", "!="], ">=": [">"],
 AOR = {"+": ["-", "*"], "-": ["+", "/"], "*": ["/", "+"], "/": ["*", "-"], ">>": ["<<"]}
 
 
+# Fused multiply-adds and reassociated products and sums, as (pattern, replacement).
+PATTERN_RULES = [
+    ("fma", [
+        (r"\((\w+) \* (\w+)\) \+ \((\w+) \* (\w+)\)", r"fmaf(\1, \2, (\3 * \4))"),
+        (r"\((\w+) \* (\w+)\) - \((.+)\)\;", r"fmaf(\1, \2, -(\3));"),
+        (r"\((\w+) \+ (\w+) \* (\w+)\)", r"fmaf(\2, \3, \1)"),
+        (r"\((\w+) \* (\w+) \+ (\w+) \* (\w+)\)", r"fmaf(\1, \2, \3 * \4)"),
+        (r"(buff\[\d+ \+ mult\]) \* (\w+) \+ (buff\[\d+ \+ mult\]) \* (\w+)", r"fmaf(\1, \2, \3 * \4)"),
+        (r"\((\w+) \* (\w+) \* (\w+)\) \+$", r"fmaf(\1 * \2, \3, 0.0f +"),
+    ]),
+    ("assoc", [
+        (r"\((\w+) \* (\w+) \* (\w+)\)", r"(\1 * (\2 * \3))"),
+        (r"\((\w+) \* (\w+) \* (\w+) \* (\w+)\)", r"(\1 * \2 * (\3 * \4))"),
+        (r"(\(\w+ \* \w+\)) \+ (\(\w+ \* \w+\)) \+ (\(\w+ \* \w+\))", r"\1 + (\2 + \3)"),
+        (r"\(\(n \* 0\.5F\) \* y \* y\)", r"((n * 0.5F) * (y * y))"),
+        (r"\(4 \* A \* C\)", r"(4 * (A * C))"),
+    ]),
+]
+
+
 def code_lines(text):
     """Line numbers (1-based) of the listing's code: after the includes, no comments, pragmas or preprocessor."""
     out = []
@@ -128,30 +148,12 @@ def mutants(text):
         s = strip_comment(line).strip()
         if s.endswith(";") and not s.startswith(("float ", "int ", "long ", "const ")) and s != "return;":
             add("del", n, "statement", re.sub(r"\S.*", "/* deleted */;", line, count=1))
-        # fused multiply-adds
-        fma_rules = [
-            (r"\((\w+) \* (\w+)\) \+ \((\w+) \* (\w+)\)", r"fmaf(\1, \2, (\3 * \4))"),
-            (r"\((\w+) \* (\w+)\) - \((.+)\)\;", r"fmaf(\1, \2, -(\3));"),
-            (r"\((\w+) \+ (\w+) \* (\w+)\)", r"fmaf(\2, \3, \1)"),
-            (r"\((\w+) \* (\w+) \+ (\w+) \* (\w+)\)", r"fmaf(\1, \2, \3 * \4)"),
-            (r"(buff\[\d+ \+ mult\]) \* (\w+) \+ (buff\[\d+ \+ mult\]) \* (\w+)", r"fmaf(\1, \2, \3 * \4)"),
-            (r"\((\w+) \* (\w+) \* (\w+)\) \+$", r"fmaf(\1 * \2, \3, 0.0f +"),
-        ]
-        for k, (pat, rep) in enumerate(fma_rules):
-            if re.search(pat, line):
-                new = re.sub(pat, rep, line, count=1)
-                if new.count("(") == new.count(")"):
-                    add("fma", n, "rule%d" % k, new)
-        assoc_rules = [
-            (r"\((\w+) \* (\w+) \* (\w+)\)", r"(\1 * (\2 * \3))"),
-            (r"\((\w+) \* (\w+) \* (\w+) \* (\w+)\)", r"(\1 * \2 * (\3 * \4))"),
-            (r"(\(\w+ \* \w+\)) \+ (\(\w+ \* \w+\)) \+ (\(\w+ \* \w+\))", r"\1 + (\2 + \3)"),
-            (r"\(\(n \* 0\.5F\) \* y \* y\)", r"((n * 0.5F) * (y * y))"),
-            (r"\(4 \* A \* C\)", r"(4 * (A * C))"),
-        ]
-        for k, (pat, rep) in enumerate(assoc_rules):
-            if re.search(pat, line):
-                add("assoc", n, "rule%d" % k, re.sub(pat, rep, line, count=1))
+        for op, rules in PATTERN_RULES:
+            for k, (pat, rep) in enumerate(rules):
+                if re.search(pat, line):
+                    new = re.sub(pat, rep, line, count=1)
+                    if new.count("(") == new.count(")"):
+                        add(op, n, "rule%d" % k, new)
     # reassociated sums: two adjacent terms of a multi-line sum swapped
     code = code_lines(text)
     for n in code:
@@ -291,6 +293,7 @@ def main():
     t0 = time.time()
     counts = {"killed": 0, "survived": 0, "equivalent": 0, "stillborn": 0}
     survivors = []
+    wrong = []  # listed as equivalent, yet killed: the argument was wrong
     for m in ms:
         mtext = apply(text, m)
         v = verdict(mtext, "lp64")
@@ -302,11 +305,12 @@ def main():
         counts[kind] += 1
         if kind == "survived":
             survivors.append(m)
+        if kind == "killed" and m["id"] in equivalent:
+            wrong.append(m["id"])
         print("%-10s %s | %s%s" % (kind, m["id"], m["new"].strip()[:100],
                                     ("  [" + equivalent[m["id"]] + "]") if kind == "equivalent" else ""))
         sys.stdout.flush()
     stale = [k for k in equivalent if k not in {m["id"] for m in ms}]
-    listed_but_killed = [m["id"] for m in ms if m["id"] in equivalent and counts and False]
     total = counts["killed"] + counts["survived"] + counts["equivalent"]
     score = 100.0 * counts["killed"] / max(1, counts["killed"] + counts["survived"])
     print("mutation: %d mutants (%d stillborn not counted): killed %d, survived %d, equivalent %d; "
@@ -317,8 +321,9 @@ def main():
         print("SURVIVOR %s | %s" % (s["id"], s["new"].strip()))
     for k in stale:
         print("STALE equivalent.txt entry %s (no such mutant)" % k)
-    del listed_but_killed
-    return 0 if not survivors and not stale else 1
+    for k in wrong:
+        print("WRONG equivalent.txt entry %s (the gate kills it)" % k)
+    return 0 if not survivors and not stale and not wrong else 1
 
 
 if __name__ == "__main__":
