@@ -685,6 +685,44 @@ Vector random_general(qv::Rng& rng) {
   return make(ray, {shape.coeffs});
 }
 
+// The listing multiplies by the int 2 first: (2 * b) * px * py. With b near
+// FLT_MAX that product overflows, where 2 * (b * (px * py)) would not: a
+// unit sphere hit at t = 4 and 6 (A = 1, B = -10, C = 24) that the
+// listing's order turns into a miss (C or A infinite). The ray makes the
+// coefficient's other terms in A, B and C exactly 0.
+void section_order_overflow(Builder& b) {
+  using namespace core::layout;
+  const float big = 3e38F, tiny = 1e-19F, tiny2 = 1e-38F;
+  struct Case {
+    const char* name;
+    std::size_t coef;
+    core::Ray ray;
+  };
+  const Case cases[] = {
+      {"C_2bpxpy", kB, ray_of(tiny, tiny, -5, 0, 0, 1)}, {"C_2cpxpz", kC, ray_of(tiny, -5, tiny, 0, 1, 0)},
+      {"C_2dpx", kD, ray_of(tiny2, 0, -5, 0, 0, 1)},     {"C_2fpypz", kF, ray_of(-5, tiny, tiny, 1, 0, 0)},
+      {"C_2gpy", kG, ray_of(0, tiny2, -5, 0, 0, 1)},     {"C_2ipz", kI, ray_of(-5, 0, tiny2, 1, 0, 0)},
+  };
+  for (const auto& c : cases) {
+    Coeffs q{};
+    q[kA] = q[kE] = q[kH] = 1.0F;
+    q[kJ] = -7.0F;  // C = 25 + 2 * 3 - 7 = 24 in exact arithmetic
+    q[c.coef] = big;
+    Vector v = make(c.ray, {q});
+    const float other = c.coef == kD || c.coef == kG || c.coef == kI ? tiny2 : tiny * tiny;
+    const bool overflows = std::isinf(2.0F * big) && std::isfinite(2.0F * (big * other));
+    b.add("order", std::string("overflow_") + c.name, v, overflows && !run(v).hit());
+  }
+  {  // A: (2 * b) * dx * dy with dx * dy = 1e-38
+    Coeffs q{};
+    q[kA] = q[kE] = q[kH] = 1.0F;
+    q[kJ] = -22.0F;  // C = 3
+    q[kB] = big;
+    Vector v = make(ray_of(0, 0, -5, tiny, tiny, 1), {q});
+    b.add("order", "overflow_A_2bdxdy", v, !run(v).hit());
+  }
+}
+
 void section_order(Builder& b) {
   std::map<std::string, int> have;
   int n = 0;
@@ -741,6 +779,7 @@ GateSet make_gate_set(std::uint64_t seed) {
   section_nan(b);
   section_sub_fields(b);
   section_order(b);
+  section_order_overflow(b);
   section_separation(b, 3);
   if (b.set().vectors.size() > kGateSetMax) throw std::logic_error("gate set: more than 20000 vectors");
   return std::move(b.set());
