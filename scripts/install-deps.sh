@@ -12,13 +12,10 @@ packages=(
   libglm-dev                                 # core/ vector types
   libcli11-dev                               # cli/ (CLI11)
   nlohmann-json3-dev                         # vectors/ (JSON Lines)
-<<<<<<< HEAD
   libssl-dev                                 # vectors/ (SHA-256 digest of vector files)
   libtomlplusplus-dev                        # gate/ (gate policy files, TOML)
-=======
   python3                                    # hw/ tests (hw/pynq, compare.py); configure fails without it
   tcl                                        # hw/ tests: tclsh runs csim.tcl in the vitis_hls stand-in
->>>>>>> main
 )
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
