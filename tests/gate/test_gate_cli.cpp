@@ -115,10 +115,20 @@ TEST_F(GateCli, OtherStatusFails) {
   EXPECT_NE(r.out.find("status"), std::string::npos);
 }
 
-TEST_F(GateCli, UnknownStatusCannotBeJudged) {
+TEST_F(GateCli, BoardStatusFails) {
   auto ls = lines;
   auto j = nlohmann::json::parse(ls[3]);
   j["status"] = "board_timeout";
+  ls[3] = j.dump();
+  const auto r = gate(join(ls));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("status board_timeout"), std::string::npos) << r.out;
+}
+
+TEST_F(GateCli, UnknownStatusCannotBeJudged) {
+  auto ls = lines;
+  auto j = nlohmann::json::parse(ls[3]);
+  j["status"] = "exploded";
   ls[3] = j.dump();
   const auto r = gate(join(ls));
   EXPECT_EQ(r.status, 2);
