@@ -204,6 +204,7 @@ def main():
             return 2
     text = open(listing).read()
     ms = mutants(text)
+    all_ids = {m["id"] for m in ms}
     if a.ids:
         wanted = set(x for x in a.ids.split(",") if x)
         ms = [m for m in ms if m["id"] in wanted]
@@ -310,7 +311,7 @@ def main():
         print("%-10s %s | %s%s" % (kind, m["id"], m["new"].strip()[:100],
                                     ("  [" + equivalent[m["id"]] + "]") if kind == "equivalent" else ""))
         sys.stdout.flush()
-    stale = [k for k in equivalent if k not in {m["id"] for m in ms}]
+    stale = [k for k in equivalent if k not in all_ids]
     total = counts["killed"] + counts["survived"] + counts["equivalent"]
     score = 100.0 * counts["killed"] / max(1, counts["killed"] + counts["survived"])
     print("mutation: %d mutants (%d stillborn not counted): killed %d, survived %d, equivalent %d; "
