@@ -33,6 +33,8 @@ void register_all(CLI::App& app) {
   register_bounds(app);
   register_report(app);
   register_sweep(app);
+  register_gate(app);
+  register_identify(app);
 }
 
 }  // namespace quadcheck::cli

@@ -30,5 +30,7 @@ void register_invsqrt(CLI::App& app);
 void register_bounds(CLI::App& app);
 void register_report(CLI::App& app);
 void register_sweep(CLI::App& app);
+void register_gate(CLI::App& app);
+void register_identify(CLI::App& app);
 
 }  // namespace quadcheck::cli
