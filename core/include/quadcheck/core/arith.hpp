@@ -88,6 +88,32 @@ struct ArithPolicy {
   static bool ne(float a, float b) { return a != b; }
   static bool lt(float a, float b) { return a < b; }
   static bool gt(float a, float b) { return a > b; }
+  // `t < 0.0008` against the double literal: t widened to double (exact).
+  static bool lt_double(float a, double c) { return static_cast<double>(a) < c; }
+  static bool gt_double(float a, double c) { return static_cast<double>(a) > c; }
+
+  // Unary minus: the sign bit flipped (float_bits.hpp).
+  static float neg(float a) { return negate(a); }
+
+  // Decisions, as the kernel templates (kernel.hpp) spell them so that a
+  // symbolic arithmetic can run the same code (there: an if-then-else term).
+  // The model's `choose` runs only the branch taken: the listing's early exits.
+  template <typename F, typename G>
+  [[gnu::always_inline]] static auto choose(bool c, F&& then_branch, G&& else_branch) {
+    if (c) return then_branch();
+    return else_branch();
+  }
+  static bool both(bool a, bool b) { return a && b; }
+  // `if (c) dst = src;` as a branch, not a select: the scan's update is
+  // rarely taken, and a conditional move would chain the iterations.
+  template <typename T>
+  static void assign_if(bool c, T& dst, const T& src) {
+    if (c) dst = src;
+  }
+  // The kernel's int values (success_index) and the enum it records.
+  static constexpr int index(int x) { return x; }
+  template <typename E>
+  static constexpr E tag(E e) { return e; }
 };
 
 template <Subnormals S, NanMode N>

@@ -44,26 +44,35 @@ constexpr std::uint32_t invsqrt_estimate_bits(std::uint32_t f, InvSqrtRead read,
   return kInvSqrtMagic - invsqrt_shifted_low_word(f, read, beyond);
 }
 
-struct InvSqrtTrace {
-  float estimate;  // y after the bit trick
-  float result;    // after the Newton step
+template <typename V>
+struct BasicInvSqrtTrace {
+  V estimate;  // y after the bit trick
+  V result;    // after the Newton step
 };
+using InvSqrtTrace = BasicInvSqrtTrace<float>;
 
-// calcInvSqRoot under an arithmetic policy.
-template <typename A>
-inline InvSqrtTrace inv_sqrt_traced(float n, InvSqrtRead read, std::uint32_t beyond) {
-  const float threehalfs = 1.5F;
+// The bit trick on a float: `y = *(float *)&i`. A symbolic arithmetic supplies
+// its own overload for its value type (found by argument-dependent lookup).
+inline float invsqrt_estimate(float n, InvSqrtRead read, std::uint32_t beyond) {
+  return from_bits(invsqrt_estimate_bits(bits(n), read, beyond));
+}
+
+// calcInvSqRoot under an arithmetic policy, on the policy's values (floats for
+// the model; any value type whose policy has load, constant, mul and sub).
+template <typename A, typename V>
+inline BasicInvSqrtTrace<V> inv_sqrt_traced(const V& n, InvSqrtRead read, std::uint32_t beyond) {
+  const V threehalfs = A::constant(1.5F);
   // The bit reinterpretation is not a float operation: no flushing of n here.
-  const float y0 = from_bits(invsqrt_estimate_bits(bits(n), read, beyond));
-  const float half_n = A::mul(A::load(n), 0.5F);  // n as the multiplier core sees it
-  const float t1 = A::mul(half_n, y0);
-  const float t2 = A::mul(t1, y0);
-  const float f = A::sub(threehalfs, t2);
+  const V y0 = invsqrt_estimate(n, read, beyond);
+  const V half_n = A::mul(A::load(n), A::constant(0.5F));  // n as the multiplier core sees it
+  const V t1 = A::mul(half_n, y0);
+  const V t2 = A::mul(t1, y0);
+  const V f = A::sub(threehalfs, t2);
   return {y0, A::mul(y0, f)};
 }
 
-template <typename A>
-inline float inv_sqrt(float n, InvSqrtRead read, std::uint32_t beyond) {
+template <typename A, typename V>
+inline V inv_sqrt(const V& n, InvSqrtRead read, std::uint32_t beyond) {
   return inv_sqrt_traced<A>(n, read, beyond).result;
 }
 

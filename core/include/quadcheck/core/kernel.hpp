@@ -24,10 +24,14 @@ namespace quadcheck::core {
 
 using Words8 = std::array<float, layout::kOutWords>;
 
-struct Ray {
-  std::array<float, 3> origin{};
-  std::array<float, 3> direction{};
+// A ray of buffer words; W is float for the model, a symbolic word for the
+// solver (solver/), which runs the templates below on its own values.
+template <typename W>
+struct BasicRay {
+  std::array<W, 3> origin{};
+  std::array<W, 3> direction{};
 };
+using Ray = BasicRay<float>;
 
 struct KernelInput {
   Words8 out_init{};             // output words before the call (the kernel keeps 1-7 on a miss)
@@ -89,11 +93,13 @@ constexpr const char* branch_name(Branch b) {
 }
 inline constexpr std::size_t kBranchCount = 5;
 
-struct QuadTrace {
-  float A, B, C, disc, ds, t0, t1;
-  float t_final;  // what the first loop left in t_finals[x]
-  Branch branch;
+template <typename V, typename Br = Branch>
+struct BasicQuadTrace {
+  V A, B, C, disc, ds, t0, t1;
+  V t_final;  // what the first loop left in t_finals[x]
+  Br branch;
 };
+using QuadTrace = BasicQuadTrace<float>;
 
 struct Trace {
   std::array<QuadTrace, layout::kMaxQuads> quads;
@@ -112,15 +118,15 @@ inline constexpr double kEpsilon = 0.0008;               // a double literal in 
 inline constexpr float kEpsilonAsFloat = static_cast<float>(kEpsilon);
 inline constexpr float kInitialTFinal = static_cast<float>(1000000.1);  // `float t_final = 1000000.1;`
 
-template <typename A>
-inline bool below_epsilon(float t, EpsCompare eps) {  // `t < 0.0008`
-  if (eps == EpsCompare::kFloat) return A::lt(t, kEpsilonAsFloat);
-  return static_cast<double>(t) < kEpsilon;
+template <typename A, typename V>
+inline auto below_epsilon(const V& t, EpsCompare eps) {  // `t < 0.0008`
+  if (eps == EpsCompare::kFloat) return A::lt(t, A::constant(kEpsilonAsFloat));
+  return A::lt_double(t, kEpsilon);
 }
-template <typename A>
-inline bool above_epsilon(float t, EpsCompare eps) {  // `t > 0.0008`
-  if (eps == EpsCompare::kFloat) return A::gt(t, kEpsilonAsFloat);
-  return static_cast<double>(t) > kEpsilon;
+template <typename A, typename V>
+inline auto above_epsilon(const V& t, EpsCompare eps) {  // `t > 0.0008`
+  if (eps == EpsCompare::kFloat) return A::gt(t, A::constant(kEpsilonAsFloat));
+  return A::gt_double(t, kEpsilon);
 }
 
 // ---- One quadric: the body of the first loop -------------------------------
@@ -135,8 +141,8 @@ struct Quadratic {
 // the listing, add and mul; its values may be floats (the model) or any type
 // that carries a float with more (the error bounds replay this very code, so
 // the evaluation order exists once).
-template <typename Ops>
-inline auto quadratic(const float* q, const Ray& ray) {
+template <typename Ops, typename W>
+inline auto quadratic(const W* q, const BasicRay<W>& ray) {
   using namespace layout;
   using V = decltype(Ops::load(0.0F));
   const V px = Ops::load(ray.origin[0]), py = Ops::load(ray.origin[1]), pz = Ops::load(ray.origin[2]);
@@ -185,34 +191,58 @@ inline auto quadratic(const float* q, const Ray& ray) {
   return Quadratic<V>{Aq, Bq, Cq};
 }
 
+// The whole body for one quadric, on the values of `Ops` (the model's floats,
+// or a symbolic arithmetic's terms): returns what the first loop leaves in
+// t_finals[x]. Every decision is an Ops hook: `choose` runs only the branch
+// taken for floats (the listing's early exits), and builds both branches and
+// an if-then-else for terms. Each branch hands its values to `record`
+// (record(branch, abc, disc, ds, t0, t1, t_final) returns t_final), which is
+// how the model's trace, and the solver's view of t0 and t1, see them.
+template <typename Ops, typename W, typename Record>
+inline auto quad_path(const W* q, const BasicRay<W>& ray, EpsCompare eps, Record&& record) {
+  const auto abc = quadratic<Ops>(q, ray);
+  using V = decltype(abc.A);
+  const V Aq = abc.A, Bq = abc.B, Cq = abc.C;
+  const V two = Ops::from_int(2);
+  const V four = Ops::from_int(4);
+  auto mul3 = [](const V& x, const V& y, const V& z) { return Ops::mul(Ops::mul(x, y), z); };
+  const V zero = Ops::constant(0.0F);  // t_finals[MAX_QUAD] = { 0.0 }
+
+  return Ops::choose(Ops::eq(Aq, Ops::from_int(0)), [&]() __attribute__((always_inline)) {
+    return record(Ops::tag(Branch::kAZero), abc, zero, zero, zero, zero, zero);
+  }, [&]() __attribute__((always_inline)) {
+    // disc = (B * B) - (4 * A * C)
+    const V disc = Ops::sub(Ops::mul(Bq, Bq), mul3(four, Aq, Cq));
+    return Ops::choose(Ops::lt(disc, Ops::from_int(0)), [&]() __attribute__((always_inline)) {
+      return record(Ops::tag(Branch::kDiscNegative), abc, disc, zero, zero, zero, zero);
+    }, [&]() __attribute__((always_inline)) {
+      const V ds = Ops::sqrt(disc);
+      const V two_a = Ops::mul(two, Aq);
+      const V minus_b = Ops::neg(Bq);
+      const V t0 = Ops::div(Ops::sub(minus_b, ds), two_a);
+      const V t1 = Ops::div(Ops::add(minus_b, ds), two_a);
+      return Ops::choose(below_epsilon<Ops>(t1, eps), [&]() __attribute__((always_inline)) {
+        return record(Ops::tag(Branch::kBehind), abc, disc, ds, t0, t1, zero);
+      }, [&]() __attribute__((always_inline)) {
+        return Ops::choose(above_epsilon<Ops>(t0, eps), [&]() __attribute__((always_inline)) {
+          return record(Ops::tag(Branch::kNearRoot), abc, disc, ds, t0, t1, t0);
+        }, [&]() __attribute__((always_inline)) {
+          return record(Ops::tag(Branch::kFarRoot), abc, disc, ds, t0, t1, t1);
+        });
+      });
+    });
+  });
+}
+
 // Returns t_finals[x]. `q` points at the quadric's ten coefficients.
 template <typename A>
 inline float quad_candidate(const float* q, const Ray& ray, EpsCompare eps, QuadTrace* tr) {
-  const Quadratic<float> abc = quadratic<A>(q, ray);
-  const float Aq = abc.A, Bq = abc.B, Cq = abc.C;
-  const float two = A::from_int(2);
-  const float four = A::from_int(4);
-  auto mul3 = [](float x, float y, float z) { return A::mul(A::mul(x, y), z); };
-
-  auto record = [&](Branch br, float disc, float ds, float t0, float t1, float tf) {
-    if (tr) *tr = QuadTrace{Aq, Bq, Cq, disc, ds, t0, t1, tf, br};
-    return tf;
-  };
-  const float zero = 0.0F;  // t_finals[MAX_QUAD] = { 0.0 }
-  if (A::eq(Aq, A::from_int(0))) return record(Branch::kAZero, zero, zero, zero, zero, zero);
-
-  // disc = (B * B) - (4 * A * C)
-  const float disc = A::sub(A::mul(Bq, Bq), mul3(four, Aq, Cq));
-  if (A::lt(disc, A::from_int(0))) return record(Branch::kDiscNegative, disc, zero, zero, zero, zero);
-
-  const float ds = A::sqrt(disc);
-  const float two_a = A::mul(two, Aq);
-  const float minus_b = negate(Bq);
-  const float t0 = A::div(A::sub(minus_b, ds), two_a);
-  const float t1 = A::div(A::add(minus_b, ds), two_a);
-  if (below_epsilon<A>(t1, eps)) return record(Branch::kBehind, disc, ds, t0, t1, zero);
-  if (above_epsilon<A>(t0, eps)) return record(Branch::kNearRoot, disc, ds, t0, t1, t0);
-  return record(Branch::kFarRoot, disc, ds, t0, t1, t1);
+  return quad_path<A>(q, ray, eps,
+                      [tr](Branch br, const Quadratic<float>& abc, float disc, float ds, float t0,
+                           float t1, float tf) {
+                        if (tr) *tr = QuadTrace{abc.A, abc.B, abc.C, disc, ds, t0, t1, tf, br};
+                        return tf;
+                      });
 }
 
 // ---- The whole call ---------------------------------------------------------
@@ -224,19 +254,63 @@ struct Nearest {
 
 // The two loops of the listing, fused: the scan visits the same t_finals in
 // the same order, strict < so that the first of equal t wins, 0 meaning "no hit".
+template <typename V, typename I>
+struct BasicNearest {
+  I index;  // success_index
+  V t;      // t_final
+};
+
+// One step of the second loop: `if (t_finals[x] < t_final && t_finals[x] != 0)`.
+template <typename Ops, typename V, typename I>
+inline void nearest_step(BasicNearest<V, I>& best, const V& tx, int x) {
+  const auto take = Ops::both(Ops::lt(tx, best.t), Ops::ne(tx, Ops::from_int(0)));
+  Ops::assign_if(take, best.t, tx);
+  Ops::assign_if(take, best.index, Ops::index(x));
+}
+
 template <typename A>
 inline Nearest nearest(const KernelInput& in, std::size_t n, EpsCompare eps, Trace* trace) {
-  Nearest best;
-  const float zero = A::from_int(0);
+  BasicNearest<float, int> best{-1, kInitialTFinal};
   for (std::size_t x = 0; x < n; ++x) {
     const float tx = quad_candidate<A>(in.coeffs.data() + x * layout::kCoeffsPerQuad, in.ray, eps,
                                        trace ? &trace->quads[x] : nullptr);
-    if (A::lt(tx, best.t) && A::ne(tx, zero)) {
-      best.t = tx;
-      best.index = static_cast<int>(x);
-    }
+    nearest_step<A>(best, tx, static_cast<int>(x));
   }
-  return best;
+  return Nearest{best.index, best.t};
+}
+
+// The hit: point, half gradient, its squared norm, calcInvSqRoot and the
+// normal, in the listing's order, for the quadric `q` that won the scan.
+template <typename V>
+struct BasicHitPath {
+  std::array<V, 3> point;     // pox, poy, poz
+  std::array<V, 3> gradient;  // n_x, n_y, n_z
+  V norm2;
+  BasicInvSqrtTrace<V> mod;
+  std::array<V, 3> normal;    // n_r * mod
+};
+
+template <typename Ops, typename W, typename V>
+inline BasicHitPath<V> hit_path(const W* q, const BasicRay<W>& ray, const V& t_final,
+                                InvSqrtRead read, std::uint32_t beyond) {
+  using namespace layout;
+  auto w = [&](std::size_t k) { return Ops::load(q[k]); };
+  auto o = [&](std::size_t k) { return Ops::load(ray.origin[k]); };
+  auto dir = [&](std::size_t k) { return Ops::load(ray.direction[k]); };
+  BasicHitPath<V> h{};
+  for (std::size_t k = 0; k < 3; ++k) h.point[k] = Ops::add(o(k), Ops::mul(t_final, dir(k)));
+  // n_r = (buff[m0]*pox + buff[m1]*poy + buff[m2]*poz + buff[m3]), left to right
+  for (std::size_t r = 0; r < 3; ++r) {
+    const auto& m = kGradientRows[r];
+    h.gradient[r] = Ops::add(Ops::add(Ops::add(Ops::mul(w(m[0]), h.point[0]), Ops::mul(w(m[1]), h.point[1])),
+                                      Ops::mul(w(m[2]), h.point[2])),
+                             w(m[3]));
+  }
+  const auto& g = h.gradient;
+  h.norm2 = Ops::add(Ops::add(Ops::mul(g[0], g[0]), Ops::mul(g[1], g[1])), Ops::mul(g[2], g[2]));
+  h.mod = inv_sqrt_traced<Ops>(h.norm2, read, beyond);
+  for (std::size_t k = 0; k < 3; ++k) h.normal[k] = Ops::mul(g[k], h.mod.result);
+  return h;
 }
 
 template <typename A>
@@ -268,36 +342,18 @@ inline Output evaluate_with(const KernelInput& in, const Profile& prof, Trace* t
 
   if (success_index >= 0) {
     const float* q = in.coeffs.data() + static_cast<std::size_t>(success_index) * kCoeffsPerQuad;
-    auto w = [&](std::size_t k) { return A::load(q[k]); };
-    auto o = [&](std::size_t k) { return A::load(in.ray.origin[k]); };
-    auto dir = [&](std::size_t k) { return A::load(in.ray.direction[k]); };
-    const float pox = A::add(o(0), A::mul(t_final, dir(0)));
-    const float poy = A::add(o(1), A::mul(t_final, dir(1)));
-    const float poz = A::add(o(2), A::mul(t_final, dir(2)));
-    // n_r = (buff[m0]*pox + buff[m1]*poy + buff[m2]*poz + buff[m3]), left to right
-    auto row = [&](std::size_t r) {
-      const auto& m = kGradientRows[r];
-      return A::add(A::add(A::add(A::mul(w(m[0]), pox), A::mul(w(m[1]), poy)), A::mul(w(m[2]), poz)), w(m[3]));
-    };
-    const float n_x = row(0);
-    const float n_y = row(1);
-    const float n_z = row(2);
-    const float norm2 = A::add(A::add(A::mul(n_x, n_x), A::mul(n_y, n_y)), A::mul(n_z, n_z));
-    const InvSqrtTrace mod = inv_sqrt_traced<A>(norm2, prof.read, prof.beyond);
-
+    const BasicHitPath<float> h = hit_path<A>(q, in.ray, t_final, prof.read, prof.beyond);
     out.words[kOutT] = t_final;
-    out.words[kOutPoint + 0] = pox;
-    out.words[kOutPoint + 1] = poy;
-    out.words[kOutPoint + 2] = poz;
-    out.words[kOutNormal + 0] = A::mul(n_x, mod.result);
-    out.words[kOutNormal + 1] = A::mul(n_y, mod.result);
-    out.words[kOutNormal + 2] = A::mul(n_z, mod.result);
+    for (std::size_t k = 0; k < 3; ++k) {
+      out.words[kOutPoint + k] = h.point[k];
+      out.words[kOutNormal + k] = h.normal[k];
+    }
     out.words[kOutIndex] = A::from_int(success_index);
     if (trace) {
-      trace->point = {pox, poy, poz};
-      trace->gradient = {n_x, n_y, n_z};
-      trace->norm2 = norm2;
-      trace->mod = mod;
+      trace->point = h.point;
+      trace->gradient = h.gradient;
+      trace->norm2 = h.norm2;
+      trace->mod = h.mod;
     }
   } else {
     out.words[kOutT] = A::from_int(-1);  // buff[0] = -1; words 1-7 keep their input values
