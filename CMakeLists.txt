@@ -29,6 +29,7 @@ add_subdirectory(vectors)
 add_subdirectory(oracle)
 add_subdirectory(hw)
 add_subdirectory(reports)
+add_subdirectory(solver)
 add_subdirectory(cli)
 
 if(QUADCHECK_BUILD_TESTS)

@@ -137,14 +137,14 @@ struct Quadratic {
 };
 
 // A, B and C of the listing, operation for operation. `Ops` supplies the
-// arithmetic: load(float) for a buffer word, constant(float) for a literal of
-// the listing, add and mul; its values may be floats (the model) or any type
+// arithmetic: load(W) for a buffer word, constant(float) for a literal of
+// the listing, add and mul; its values may be floats (the model), any type
 // that carries a float with more (the error bounds replay this very code, so
-// the evaluation order exists once).
+// the evaluation order exists once), or terms (solver/).
 template <typename Ops, typename W>
 inline auto quadratic(const W* q, const BasicRay<W>& ray) {
   using namespace layout;
-  using V = decltype(Ops::load(0.0F));
+  using V = decltype(Ops::load(ray.origin[0]));
   const V px = Ops::load(ray.origin[0]), py = Ops::load(ray.origin[1]), pz = Ops::load(ray.origin[2]);
   const V dx = Ops::load(ray.direction[0]), dy = Ops::load(ray.direction[1]),
           dz = Ops::load(ray.direction[2]);

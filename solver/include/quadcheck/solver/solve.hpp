@@ -1,0 +1,118 @@
+// quadcheck solver: goals, templates, queries (`quadcheck solve`, `quadcheck equiv`).
+//
+// A template fixes a quadric's structure and a ray and leaves a few input
+// words free; a goal is a condition on the model's terms (symbolic.hpp). A
+// query asks z3 for free words meeting the goal, under a time limit; every
+// vector found is replayed through the model (core::evaluate) and its purpose
+// checked before it is returned.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "quadcheck/core/profile.hpp"
+#include "quadcheck/vectors/vector.hpp"
+
+namespace quadcheck::solver {
+
+// ---- Templates ---------------------------------------------------------------
+
+// One input word of a template: fixed to a float, or a free variable (slots
+// naming the same variable share it).
+struct Slot {
+  std::optional<float> fixed;
+  std::string var;
+};
+
+// Words in buffer order: px py pz dx dy dz, then a b c d e f g h i j.
+inline constexpr std::size_t kTemplateWords = 16;
+
+struct Template {
+  std::string_view name;
+  std::string_view what;
+  std::array<Slot, kTemplateWords> slots;
+};
+
+const std::vector<Template>& templates();
+const Template* find_template(std::string_view name);
+std::vector<std::string> free_vars(const Template& t);
+
+// ---- Goals -------------------------------------------------------------------
+
+enum class Goal : std::uint8_t {
+  kT0At,           // t0 of quadric 0 computed and exactly `value`
+  kT1At,           // t1 of quadric 0 computed and exactly `value`
+  kDiscZero,       // A != 0 and disc is a zero
+  kTinyAHit,       // 0 < |A| < threshold, and the ray hits
+  kTUnderInitial,  // a hit at the float just under the initial t (1000000.0625)
+  kTAtInitial,     // candidate t exactly the initial t (1000000.125): not taken, a miss
+  kProfileDiff,    // the 8 words differ between profiles a and b
+};
+
+struct GoalInfo {
+  Goal goal;
+  std::string_view name;
+  std::string_view what;
+};
+const std::vector<GoalInfo>& goals();
+std::optional<Goal> find_goal(std::string_view name);
+
+struct GoalSpec {
+  Goal goal = Goal::kT1At;
+  std::uint32_t value = 0x3A51B717u;      // float(0.0008), for t0-at / t1-at
+  std::uint32_t threshold = 0x0C000000u;  // 2^-103 ~ 9.9e-32, for tiny-a-hit
+  core::Profile profile{};                // the profile the goal is stated in (a)
+  core::Profile other{};                  // b, for profile-diff
+};
+
+// ---- Queries -----------------------------------------------------------------
+
+enum class Verdict : std::uint8_t { kSat, kUnsat, kUnknown };
+constexpr const char* verdict_name(Verdict v) {
+  switch (v) {
+    case Verdict::kSat: return "sat";
+    case Verdict::kUnsat: return "unsat";
+    case Verdict::kUnknown: return "unknown";
+  }
+  return "?";
+}
+
+struct Found {
+  Verdict verdict = Verdict::kUnknown;
+  double seconds = 0;
+  std::string reason;                    // why unknown (z3's reason), or what was checked
+  std::optional<vectors::Vector> vector; // with kSat: replayed and checked
+};
+
+// The solver's name and version, for provenance ("z3 4.8.12").
+std::string solver_name();
+
+// Whether the model, replaying `v`, meets the goal (the purpose check).
+bool meets(const GoalSpec& g, const vectors::Vector& v);
+
+// Finds a vector of template `t` meeting `g` within `timeout_s` seconds. A sat
+// answer whose vector fails the replay check throws std::logic_error (the
+// symbolic path and the model disagree: a bug).
+Found solve(const GoalSpec& g, const Template& t, double timeout_s);
+
+// ---- Equivalence -------------------------------------------------------------
+
+struct Equivalence {
+  Verdict verdict = Verdict::kUnknown;  // kUnsat: equivalent; kSat: a distinguishing vector
+  std::string stage;                    // "local" or "path"
+  std::vector<std::string> steps;       // one line per check, with its time
+  double seconds = 0;
+  std::optional<vectors::Vector> vector;
+};
+
+// Proves that profiles a and b give the same 8 words on every input of `t`,
+// or finds a vector where they differ. First the sub-expressions the profiles
+// change, over all their inputs (if each is the same function, so is the
+// path); then the whole path on the template. A time-out is kUnknown.
+Equivalence equiv(const core::Profile& a, const core::Profile& b, const Template& t, double timeout_s);
+
+}  // namespace quadcheck::solver

@@ -1,0 +1,319 @@
+#include "quadcheck/solver/solve.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include "quadcheck/solver/symbolic.hpp"
+
+namespace quadcheck::solver {
+namespace {
+
+Slot F(float x) { return Slot{x, {}}; }
+Slot V(const char* name) { return Slot{std::nullopt, name}; }
+
+}  // namespace
+
+// Rays start on an axis and run along it, so that A is exact and the free
+// words are few (docs/solver.md: with all 16 words free, queries take minutes).
+const std::vector<Template>& templates() {
+  static const std::vector<Template> k{
+      {"sphere", "unit sphere about (0,0,0) scaled by j: x^2+y^2+z^2+j; ray (0,0,pz) along +z; free pz, j",
+       {F(0), F(0), V("pz"), F(0), F(0), F(1), F(1), F(0), F(0), F(0), F(1), F(0), F(0), F(1), F(0), V("j")}},
+      {"sphere-scaled", "s(x^2+y^2+z^2)+j; ray (0,0,pz) along +z; free s (a=e=h), pz, j",
+       {F(0), F(0), V("pz"), F(0), F(0), F(1), V("s"), F(0), F(0), F(0), V("s"), F(0), F(0), V("s"), F(0), V("j")}},
+      {"cylinder", "x^2+y^2+j about the z axis; ray (px,0.5,0) along +x; free px, j",
+       {V("px"), F(0.5F), F(0), F(1), F(0), F(0), F(1), F(0), F(0), F(0), F(1), F(0), F(0), F(0), F(0), V("j")}},
+      {"plane-pair", "z^2+2iz+j (two planes z = -i +- sqrt(i^2-j)); ray (0,0,0) along +z; free i, j",
+       {F(0), F(0), F(0), F(0), F(0), F(1), F(0), F(0), F(0), F(0), F(0), F(0), F(0), F(1), V("i"), V("j")}},
+      {"general", "every word free: ray px py pz dx dy dz and a..j (slow: see docs/solver.md)",
+       {V("px"), V("py"), V("pz"), V("dx"), V("dy"), V("dz"), V("a"), V("b"), V("c"), V("d"), V("e"), V("f"),
+        V("g"), V("h"), V("i"), V("j")}},
+  };
+  return k;
+}
+
+const Template* find_template(std::string_view name) {
+  for (const auto& t : templates())
+    if (t.name == name) return &t;
+  return nullptr;
+}
+
+std::vector<std::string> free_vars(const Template& t) {
+  std::vector<std::string> out;
+  for (const auto& s : t.slots)
+    if (!s.fixed && std::find(out.begin(), out.end(), s.var) == out.end()) out.push_back(s.var);
+  return out;
+}
+
+const std::vector<GoalInfo>& goals() {
+  static const std::vector<GoalInfo> k{
+      {Goal::kT0At, "t0-at", "t0 of the quadric computed and exactly --value (default float(0.0008))"},
+      {Goal::kT1At, "t1-at", "t1 of the quadric computed and exactly --value (default float(0.0008))"},
+      {Goal::kDiscZero, "disc-zero", "A != 0 and disc = 0 (one root)"},
+      {Goal::kTinyAHit, "tiny-a-hit", "0 < |A| < --threshold (default 2^-103), and a hit"},
+      {Goal::kTUnderInitial, "t-under-initial", "a hit at t = 1000000.0625, the float just under the initial t"},
+      {Goal::kTAtInitial, "t-at-initial", "the candidate t is exactly the initial t 1000000.125: not taken (miss)"},
+      {Goal::kProfileDiff, "profile-diff", "the 8 words differ between --profile and --other"},
+  };
+  return k;
+}
+
+std::optional<Goal> find_goal(std::string_view name) {
+  for (const auto& g : goals())
+    if (g.name == name) return g.goal;
+  return std::nullopt;
+}
+
+std::string solver_name() {
+  unsigned major = 0, minor = 0, build = 0, rev = 0;
+  Z3_get_version(&major, &minor, &build, &rev);
+  return "z3 " + std::to_string(major) + "." + std::to_string(minor) + "." + std::to_string(build);
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+const float kJustUnderInitial = std::nextafter(core::kInitialTFinal, 0.0F);
+
+// The template's variables and the symbolic input built from them.
+struct Built {
+  std::map<std::string, z3::expr> vars;
+  SymInput in;
+  z3::expr finite;  // every free word a finite float
+};
+
+Built build(const Template& t) {
+  Built b{{}, {}, ctx().bool_val(true)};
+  std::array<Sym, kTemplateWords> w;
+  for (std::size_t k = 0; k < kTemplateWords; ++k) {
+    const Slot& s = t.slots[k];
+    if (s.fixed) {
+      w[k] = from_float(*s.fixed);
+      continue;
+    }
+    auto it = b.vars.find(s.var);
+    if (it == b.vars.end()) {
+      it = b.vars.emplace(s.var, ctx().bv_const(s.var.c_str(), 32)).first;
+      const Sym v = from_word(it->second);
+      b.finite = b.finite && !v.f.mk_is_nan() && !v.f.mk_is_inf();
+    }
+    w[k] = from_word(it->second);
+  }
+  for (std::size_t k = 0; k < 3; ++k) {
+    b.in.ray.origin[k] = w[k];
+    b.in.ray.direction[k] = w[3 + k];
+  }
+  SymQuad q;
+  for (std::size_t k = 0; k < core::layout::kCoeffsPerQuad; ++k) q[k] = w[6 + k];
+  b.in.quads.push_back(q);
+  for (auto& o : b.in.out_init) o = from_float(0.0F);
+  return b;
+}
+
+vectors::Vector vector_of(const Template& t, const std::map<std::string, std::uint32_t>& val, std::string id) {
+  vectors::Vector v;
+  v.id = std::move(id);
+  v.num_quads = 1;
+  std::array<float, kTemplateWords> w{};
+  for (std::size_t k = 0; k < kTemplateWords; ++k)
+    w[k] = t.slots[k].fixed ? *t.slots[k].fixed : core::from_bits(val.at(t.slots[k].var));
+  for (std::size_t k = 0; k < 3; ++k) {
+    v.ray.origin[k] = w[k];
+    v.ray.direction[k] = w[3 + k];
+  }
+  vectors::Coeffs c{};
+  for (std::size_t k = 0; k < c.size(); ++k) c[k] = w[6 + k];
+  v.quads.push_back(c);
+  return v;
+}
+
+z3::expr words_differ(const SymOutput& a, const SymOutput& b) {
+  z3::expr d = ctx().bool_val(false);
+  for (std::size_t k = 0; k < a.words.size(); ++k) d = d || (a.words[k] != b.words[k]);
+  return d;
+}
+
+z3::expr goal_term(const GoalSpec& g, const Built& b) {
+  const SymOutput o = evaluate(b.in, g.profile);
+  const SymQuadTrace& q = o.quads[0];
+  auto br = [&](core::Branch x) { return q.branch == ctx().bv_val(static_cast<unsigned>(x), 8); };
+  const z3::expr computed = !br(core::Branch::kAZero) && !br(core::Branch::kDiscNegative);
+  switch (g.goal) {
+    case Goal::kT0At: return computed && word(q.t0) == bv32(g.value);
+    case Goal::kT1At: return computed && word(q.t1) == bv32(g.value);
+    case Goal::kDiscZero: return !br(core::Branch::kAZero) && q.disc.f.mk_is_zero();
+    case Goal::kTinyAHit: {
+      const z3::expr absA(ctx(), Z3_mk_fpa_abs(ctx(), q.A.f));
+      return o.hit && !q.A.f.mk_is_zero() && absA < from_float(core::from_bits(g.threshold)).f;
+    }
+    case Goal::kTUnderInitial: return o.hit && word(o.t_final) == bv32(core::bits(kJustUnderInitial));
+    case Goal::kTAtInitial: return word(q.t_final) == bv32(core::bits(core::kInitialTFinal));
+    case Goal::kProfileDiff: return words_differ(o, evaluate(b.in, g.other));
+  }
+  throw std::logic_error("goal");
+}
+
+// One satisfiability query with a time limit.
+struct Answer {
+  Verdict verdict;
+  double seconds;
+  std::string reason;
+  std::map<std::string, std::uint32_t> values;
+};
+
+Answer check(const z3::expr& query, const std::map<std::string, z3::expr>& vars, double timeout_s) {
+  z3::solver s(ctx());
+  z3::params p(ctx());
+  p.set("timeout", static_cast<unsigned>(std::max(1.0, timeout_s * 1000.0)));
+  s.set(p);
+  s.add(query);
+  const auto t0 = Clock::now();
+  const z3::check_result r = s.check();
+  Answer a{Verdict::kUnknown, since(t0), {}, {}};
+  if (r == z3::unsat) a.verdict = Verdict::kUnsat;
+  if (r == z3::unknown) a.reason = s.reason_unknown();
+  if (r == z3::sat) {
+    a.verdict = Verdict::kSat;
+    const z3::model m = s.get_model();
+    for (const auto& [name, e] : vars) {
+      std::uint64_t u = 0;
+      if (!m.eval(e, true).is_numeral_u64(u)) throw std::logic_error("solver: no value for " + name);
+      a.values[name] = static_cast<std::uint32_t>(u);
+    }
+  }
+  return a;
+}
+
+}  // namespace
+
+bool meets(const GoalSpec& g, const vectors::Vector& v) {
+  core::Trace tr;
+  const core::Output o = core::evaluate(v.input(), g.profile, &tr);
+  const core::QuadTrace& q = tr.quads[0];
+  const bool computed = q.branch != core::Branch::kAZero && q.branch != core::Branch::kDiscNegative;
+  switch (g.goal) {
+    case Goal::kT0At: return computed && core::bits(q.t0) == g.value;
+    case Goal::kT1At: return computed && core::bits(q.t1) == g.value;
+    case Goal::kDiscZero: return q.branch != core::Branch::kAZero && q.disc == 0.0F;
+    case Goal::kTinyAHit:
+      return o.hit() && q.A != 0.0F && std::fabs(q.A) < core::from_bits(g.threshold);
+    case Goal::kTUnderInitial: return o.hit() && core::same_bits(o.words[0], kJustUnderInitial);
+    case Goal::kTAtInitial: return !o.hit() && core::same_bits(q.t_final, core::kInitialTFinal);
+    case Goal::kProfileDiff: {
+      const core::Output p = core::evaluate(v.input(), g.other);
+      for (std::size_t k = 0; k < o.words.size(); ++k)
+        if (!core::same_bits(o.words[k], p.words[k])) return true;
+      return false;
+    }
+  }
+  return false;
+}
+
+Found solve(const GoalSpec& g, const Template& t, double timeout_s) {
+  z3::context c;
+  Scope scope(c);
+  const auto t0 = Clock::now();
+  const Built b = build(t);
+  const z3::expr q = b.finite && goal_term(g, b);
+  const Answer a = check(q, b.vars, timeout_s);
+  Found f{a.verdict, since(t0), a.reason, std::nullopt};
+  if (a.verdict == Verdict::kSat) {
+    std::string id;
+    for (const auto& gi : goals())
+      if (gi.goal == g.goal) id = std::string(gi.name) + "-" + std::string(t.name);
+    vectors::Vector v = vector_of(t, a.values, id);
+    if (!meets(g, v)) throw std::logic_error("solver: the vector found does not meet the goal on the model");
+    f.vector = std::move(v);
+  }
+  return f;
+}
+
+// ---- Equivalence -----------------------------------------------------------------
+
+namespace {
+
+std::string step_line(const std::string& what, const Answer& a) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, " (%.2f s)", a.seconds);
+  return what + ": " + (a.verdict == Verdict::kUnsat ? "same" : a.verdict == Verdict::kSat ? "differs" : "unknown") +
+         buf;
+}
+
+// The sub-expressions a profile option changes, over all their inputs: one
+// query per option that differs. Each query's variables are free words.
+std::vector<std::pair<std::string, z3::expr>> local_queries(const core::Profile& pa, const core::Profile& pb) {
+  std::vector<std::pair<std::string, z3::expr>> out;
+  const Sym x = from_word(ctx().bv_const("x", 32));
+  const Sym y = from_word(ctx().bv_const("y", 32));
+  if (pa.eps != pb.eps) {
+    out.emplace_back("epsilon compares (t < 0.0008, t > 0.0008) over every t", with_sym_ops(pa, [&]<typename A>() {
+      return with_sym_ops(pb, [&]<typename B>() {
+        return z3::expr(core::below_epsilon<A>(x, pa.eps) != core::below_epsilon<B>(x, pb.eps) ||
+                        core::above_epsilon<A>(x, pa.eps) != core::above_epsilon<B>(x, pb.eps));
+      });
+    }));
+  }
+  if (pa.sub != pb.sub || pa.nan != pb.nan) {
+    out.emplace_back("float operations (load, + - * /, sqrt) over every pair of words",
+                     with_sym_ops(pa, [&]<typename A>() {
+                       return with_sym_ops(pb, [&]<typename B>() {
+                         return z3::expr(word(A::load(x)) != word(B::load(x)) ||
+                                         word(A::add(x, y)) != word(B::add(x, y)) ||
+                                         word(A::sub(x, y)) != word(B::sub(x, y)) ||
+                                         word(A::mul(x, y)) != word(B::mul(x, y)) ||
+                                         word(A::div(x, y)) != word(B::div(x, y)) ||
+                                         word(A::sqrt(x)) != word(B::sqrt(x)));
+                       });
+                     }));
+  }
+  const bool read_differs = pa.read != pb.read || ((pa.read == core::InvSqrtRead::kLp64) && pa.beyond != pb.beyond);
+  if (read_differs) {
+    out.emplace_back("calcInvSqRoot's bit trick over every word",
+                     word(invsqrt_estimate(x, pa.read, pa.beyond)) != word(invsqrt_estimate(x, pb.read, pb.beyond)));
+  }
+  return out;
+}
+
+}  // namespace
+
+Equivalence equiv(const core::Profile& pa, const core::Profile& pb, const Template& t, double timeout_s) {
+  z3::context c;
+  Scope scope(c);
+  const auto t0 = Clock::now();
+  Equivalence e;
+  e.stage = "local";
+  bool all_same = true;
+  for (const auto& [what, q] : local_queries(pa, pb)) {
+    const Answer a = check(q, {}, timeout_s);
+    e.steps.push_back("local " + step_line(what, a));
+    if (a.verdict != Verdict::kUnsat) all_same = false;
+  }
+  if (all_same) {
+    e.verdict = Verdict::kUnsat;
+    e.seconds = since(t0);
+    return e;
+  }
+  e.stage = "path";
+  const Built b = build(t);
+  const z3::expr q = b.finite && words_differ(evaluate(b.in, pa), evaluate(b.in, pb));
+  const Answer a = check(q, b.vars, timeout_s);
+  e.steps.push_back("path " + step_line(std::string("the 8 words on template ") + std::string(t.name), a));
+  e.verdict = a.verdict;
+  if (a.verdict == Verdict::kSat) {
+    vectors::Vector v = vector_of(t, a.values, "equiv-" + std::string(t.name));
+    GoalSpec g;
+    g.goal = Goal::kProfileDiff;
+    g.profile = pa;
+    g.other = pb;
+    if (!meets(g, v)) throw std::logic_error("solver: the distinguishing vector gives the same words on the model");
+    e.vector = std::move(v);
+  }
+  e.seconds = since(t0);
+  return e;
+}
+
+}  // namespace quadcheck::solver
