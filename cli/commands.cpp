@@ -31,6 +31,8 @@ void register_all(CLI::App& app) {
   register_campaign(app);
   register_invsqrt(app);
   register_bounds(app);
+  register_solve(app);
+  register_equiv(app);
 }
 
 }  // namespace quadcheck::cli

@@ -28,5 +28,7 @@ void register_judge(CLI::App& app);
 void register_campaign(CLI::App& app);
 void register_invsqrt(CLI::App& app);
 void register_bounds(CLI::App& app);
+void register_solve(CLI::App& app);
+void register_equiv(CLI::App& app);
 
 }  // namespace quadcheck::cli

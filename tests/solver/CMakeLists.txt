@@ -11,3 +11,8 @@ quadcheck_add_test(NAME solver_concrete_nightly_test
   LIBS quadcheck::solver quadcheck::vectors quadcheck::core
   LABELS "nightly;solver")
 target_compile_definitions(solver_concrete_nightly_test PRIVATE QUADCHECK_SOLVER_STRIDE=7)
+
+quadcheck_add_test(NAME solver_nightly_tests
+  SOURCES solve_nightly_test.cpp
+  LIBS quadcheck::solver quadcheck::vectors quadcheck::core
+  LABELS "nightly;solver")

@@ -1,0 +1,41 @@
+// The longer queries (label nightly, solver; minutes on 2 shared cores): a hit
+// just under the initial t, and eps=double against eps=float separated on the
+// whole path. A query that times out is unknown, and the test fails.
+#include <gtest/gtest.h>
+
+#include "quadcheck/core/kernel.hpp"
+#include "quadcheck/solver/solve.hpp"
+
+namespace core = quadcheck::core;
+namespace solver = quadcheck::solver;
+
+namespace {
+constexpr double kTimeout = 300;
+
+solver::Found run(solver::Goal goal, const char* tmpl) {
+  solver::GoalSpec g;
+  g.goal = goal;
+  const solver::Template* t = solver::find_template(tmpl);
+  EXPECT_NE(t, nullptr);
+  return solver::solve(g, *t, kTimeout);
+}
+}  // namespace
+
+TEST(SolverSolve, HitJustUnderTheInitialT) {
+  const solver::Found f = run(solver::Goal::kTUnderInitial, "sphere");
+  ASSERT_EQ(f.verdict, solver::Verdict::kSat) << f.reason;
+  const core::Output o = core::evaluate(f.vector->input());
+  EXPECT_TRUE(o.hit());
+  EXPECT_EQ(core::bits(o.words[0]), core::bits(1000000.0625F));
+}
+
+TEST(SolverEquiv, EpsilonDoubleAgainstFloatIsSeparatedByAVector) {
+  const auto a = *core::parse_profile("intended");
+  const auto b = *core::parse_profile("intended,eps=float");
+  const solver::Equivalence e = solver::equiv(a, b, *solver::find_template("sphere"), kTimeout);
+  ASSERT_EQ(e.verdict, solver::Verdict::kSat);
+  EXPECT_EQ(e.stage, "path");
+  ASSERT_TRUE(e.vector);
+  const core::Output x = core::evaluate(e.vector->input(), a), y = core::evaluate(e.vector->input(), b);
+  EXPECT_NE(core::bits(x.words[0]), core::bits(y.words[0]));
+}
