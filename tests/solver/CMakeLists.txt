@@ -1,18 +1,18 @@
-# The solver library (label unit, plus solver): the symbolic path on concrete
+# The solver library (label unit; the long queries: label nightly): the symbolic path on concrete
 # inputs gives the model's words; small queries of solve and equiv.
 quadcheck_add_test(NAME solver_unit_tests
   SOURCES symbolic_concrete_test.cpp solve_test.cpp
   LIBS quadcheck::solver quadcheck::vectors quadcheck::core
-  LABELS "unit;solver")
+  LABELS unit)
 
 # Every 7th vector of the default set (about 3 minutes on 2 cores): nightly.
 quadcheck_add_test(NAME solver_concrete_nightly_test
   SOURCES symbolic_concrete_test.cpp
   LIBS quadcheck::solver quadcheck::vectors quadcheck::core
-  LABELS "nightly;solver")
+  LABELS nightly)
 target_compile_definitions(solver_concrete_nightly_test PRIVATE QUADCHECK_SOLVER_STRIDE=7)
 
 quadcheck_add_test(NAME solver_nightly_tests
   SOURCES solve_nightly_test.cpp
   LIBS quadcheck::solver quadcheck::vectors quadcheck::core
-  LABELS "nightly;solver")
+  LABELS nightly)
