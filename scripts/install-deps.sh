@@ -13,6 +13,9 @@ packages=(
   libcli11-dev                               # cli/ (CLI11)
   nlohmann-json3-dev                         # vectors/ (JSON Lines)
   libz3-dev                                  # solver/ (z3 C++ API, QF_FP)
+  python3                                    # hw/ tests (hw/pynq, compare.py); configure fails without it
+  tcl                                        # hw/ tests: tclsh runs csim.tcl in the vitis_hls stand-in
+  jq zip unzip                               # scripts/nightly.sh (summaries), fuzz/ossfuzz_test.sh (seed zips)
 )
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
