@@ -31,6 +31,7 @@ add_subdirectory(hw)
 add_subdirectory(reports)
 add_subdirectory(sweep)
 add_subdirectory(gate)
+add_subdirectory(solver)
 add_subdirectory(cli)
 
 if(QUADCHECK_BUILD_TESTS)

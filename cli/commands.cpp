@@ -35,6 +35,8 @@ void register_all(CLI::App& app) {
   register_sweep(app);
   register_gate(app);
   register_identify(app);
+  register_solve(app);
+  register_equiv(app);
 }
 
 }  // namespace quadcheck::cli

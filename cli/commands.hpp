@@ -32,5 +32,7 @@ void register_report(CLI::App& app);
 void register_sweep(CLI::App& app);
 void register_gate(CLI::App& app);
 void register_identify(CLI::App& app);
+void register_solve(CLI::App& app);
+void register_equiv(CLI::App& app);
 
 }  // namespace quadcheck::cli
