@@ -17,6 +17,9 @@ function(quadcheck_add_test)
   if(NOT T_LABELS)
     set(T_LABELS unit)
   endif()
+  # A list of labels must reach the discovered tests as one value: escape
+  # its separators, or every label after the first is lost.
+  string(REPLACE ";" "\\;" T_LABELS "${T_LABELS}")
   gtest_discover_tests(${T_NAME}
     PROPERTIES LABELS "${T_LABELS}"
     DISCOVERY_TIMEOUT 60)
