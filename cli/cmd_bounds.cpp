@@ -34,7 +34,7 @@ struct BoundsArgs {
 };
 
 // Columns: the seven per-quadric fields, then the hit's.
-const std::vector<std::string> kFields = {"A", "B", "C", "disc", "ds", "t0", "t1", "t", "point", "normal"};
+const std::vector<std::string> kFields = qo::field_names();
 
 int run_bounds(const BoundsArgs& a) {
   const auto prof = core::parse_profile(a.profile);

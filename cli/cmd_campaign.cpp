@@ -7,7 +7,6 @@
 // unexplained vectors.
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -19,6 +18,8 @@
 #include "progress.hpp"
 #include "quadcheck/core/kernel.hpp"
 #include "quadcheck/core/profile.hpp"
+#include "quadcheck/judge/judge.hpp"
+#include "quadcheck/oracle/oracle.hpp"
 #include "quadcheck/reports/picture.hpp"
 #include "quadcheck/reports/profiles.hpp"
 #include "quadcheck/vectors/generate.hpp"
@@ -46,20 +47,9 @@ void generate_default(const std::string& path, std::uint64_t seed) {
   w.commit();
 }
 
-// One SVG per camera scene of the vector set: class and t error per pixel,
-// from the judgements of `profile`. Returns the files written, comma-separated.
-std::string draw_pictures(const std::string& dir, const std::string& profile) {
-  reports::ImagePicture pic;
-  std::ifstream in((fs::path(dir) / ("judgements-" + profile + ".jsonl")).string());
-  std::string line;
-  while (std::getline(in, line)) {
-    const auto j = nlohmann::json::parse(line);
-    if (!j.contains("id")) continue;  // the provenance header
-    const auto pix = reports::parse_pixel_id(j.at("id").get<std::string>());
-    if (!pix) continue;
-    const auto& bits = j.at("vs_exact").at("bits");
-    pic.add(*pix, j.at("class").get<std::string>(), bits.at(0).is_number() ? bits.at(0).get<double>() : 32.0);
-  }
+// One SVG per camera scene of the vector set: class and t error per pixel.
+// Returns the files written, comma-separated.
+std::string draw_pictures(const reports::ImagePicture& pic, const std::string& dir, const std::string& profile) {
   std::string written;
   for (const auto& scene : pic.scenes()) {
     std::string file = scene;
@@ -136,26 +126,33 @@ int run_campaign(const CampaignArgs& a) {
   std::printf("\n");
   std::fflush(stdout);
   std::uint64_t unexplained = 0;
+  reports::ImagePicture pic;  // of the first profile's judgements
   for (std::size_t k = 0; k < profiles.size(); ++k) {
     JudgeArgs j;
     j.in = vectors_path;
     j.results = (fs::path(a.out_dir) / ("results-" + names[k] + ".jsonl")).string();
     j.out = (fs::path(a.out_dir) / ("judgements-" + names[k] + ".jsonl")).string();
-    j.print_table = k == 0;
-    run_judge(j);
+    if (k == 0)
+      j.on_judgement = [&pic](std::uint64_t, const qv::Vector& vec, const oracle::Judgement& jd) {
+        if (const auto pix = reports::parse_pixel_id(vec.id)) {
+          pic.add(*pix, oracle::class_name(jd.cls), jd.vs_exact.words[0].bits);
+        }
+      };
+    const judge::Summary sj = run_judge_job(j);
+    if (k == 0) print_judge_table(sj);
     std::fflush(stdout);
-    std::ifstream in((fs::path(a.out_dir) / ("judgements-" + names[k] + ".summary.json")).string());
-    const auto sj = nlohmann::json::parse(in);
-    unexplained += sj.at("unexplained").get<std::uint64_t>();
+    unexplained += sj.unexplained();
     if (k == 0) std::printf("\n%-18s %10s  %s\n", "profile", "unexplained", "classes (count)");
     std::string classes;
-    for (const auto& c : sj.at("classes"))
-      classes += c.at("class").get<std::string>() + " " + std::to_string(c.at("count").get<std::uint64_t>()) + ", ";
+    for (std::size_t c = 0; c < oracle::kClassCount; ++c)
+      if (sj.cls[c].count)
+        classes += std::string(oracle::class_name(static_cast<oracle::Class>(c))) + " " +
+                   std::to_string(sj.cls[c].count) + ", ";
     if (!classes.empty()) classes.resize(classes.size() - 2);
-    std::printf("%-18s %10llu  %s\n", names[k].c_str(),
-                static_cast<unsigned long long>(sj.at("unexplained").get<std::uint64_t>()), classes.c_str());
+    std::printf("%-18s %10llu  %s\n", names[k].c_str(), static_cast<unsigned long long>(sj.unexplained()),
+                classes.c_str());
   }
-  const auto pictures = draw_pictures(a.out_dir, names.front());
+  const auto pictures = draw_pictures(pic, a.out_dir, names.front());
   std::printf("\nResults, judgements and summaries are in %s/", a.out_dir.c_str());
   if (!pictures.empty()) std::printf("; pictures: %s", pictures.c_str());
   std::printf("\n");

@@ -1,8 +1,14 @@
-// quadcheck cli: the judging job, shared by `judge` and `campaign`.
+// quadcheck cli: the judging job's flags, table and exit status, shared by
+// `judge` and `campaign` (the job itself: judge/, quadcheck::judge).
 #pragma once
 
+#include <charconv>
 #include <cstddef>
+#include <cstdint>
 #include <string>
+#include <string_view>
+
+#include "quadcheck/judge/judge.hpp"
 
 namespace quadcheck::cli {
 
@@ -12,14 +18,31 @@ struct JudgeArgs {
   std::string out;         // judgement file; OUT.summary.json beside it
   std::string profile;     // empty: the results' own profile
   std::string bound_method = "enclosure";  // oracle::BoundMethod by name
+  std::string shard;       // "K/N"; empty: all
   unsigned threads = 0;    // 0: one per hardware thread
   std::size_t batch = 4096;
   bool fail_on_unexplained = false;
   bool print_table = true;  // the per-class table on stdout
+  judge::OnJudgement on_judgement;  // campaign: the pictures
 };
 
-// Judges every result against the oracle; returns the exit status. Bad input
-// throws (InputError "FILE:LINE: what") with no output file left.
-int run_judge(const JudgeArgs& a);
+// Runs the job with a progress display; bad input throws (InputError
+// "FILE:LINE: what") with no output file left.
+judge::Summary run_judge_job(const JudgeArgs& a);
+// The per-class table on stdout.
+void print_judge_table(const judge::Summary& s);
+// Warnings on stderr for unexplained vectors and bound bugs; the exit status.
+int judge_exit_status(const JudgeArgs& a, const judge::Summary& s);
+
+// "K/N" with 1 <= K <= N.
+inline bool parse_shard(std::string_view s, std::uint64_t* k, std::uint64_t* n) {
+  const auto slash = s.find('/');
+  if (slash == std::string_view::npos) return false;
+  auto num = [](std::string_view t, std::uint64_t* v) {
+    const auto r = std::from_chars(t.data(), t.data() + t.size(), *v);
+    return !t.empty() && r.ec == std::errc{} && r.ptr == t.data() + t.size();
+  };
+  return num(s.substr(0, slash), k) && num(s.substr(slash + 1), n) && *k >= 1 && *k <= *n;
+}
 
 }  // namespace quadcheck::cli

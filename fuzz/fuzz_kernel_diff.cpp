@@ -20,13 +20,15 @@
 #include <cstdint>
 #include <string>
 
-#include "fuzz_input.hpp"
+#include "fuzz_check.hpp"
+#include "quadcheck/vectors/from_bytes.hpp"
 #include "listing.hpp"
 #include "quadcheck/core/kernel.hpp"
 
 namespace {
 
 namespace qf = quadcheck::fuzz;
+namespace qb = quadcheck::vectors::bytes;
 namespace core = quadcheck::core;
 namespace layout = quadcheck::core::layout;
 
@@ -67,7 +69,7 @@ void expect_same(const char* what, const quadcheck::vectors::Vector& v, const co
     if (core::bits(listing[k]) != core::bits(model[k]))
       qf::fail(kTarget, std::string(what) + ": word " + std::to_string(k) + " differs\n  listing" +
                             words_hex(listing) + "\n  model  " + words_hex(model) + "\n  vector " +
-                            qf::describe(v));
+                            qb::describe(v));
 }
 
 core::Words8 run_listing(void (*fn)(volatile float*, int), const core::Buffer& buf, std::int32_t n) {
@@ -81,8 +83,8 @@ core::Words8 run_listing(void (*fn)(volatile float*, int), const core::Buffer& b
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  qf::Bytes in(data, size);
-  const quadcheck::vectors::Vector v = qf::build_vector(in, layout::kMaxQuads);
+  qb::Bytes in(data, size);
+  const quadcheck::vectors::Vector v = qb::build_vector(in, layout::kMaxQuads);
 
   core::Buffer buf{};
   for (std::size_t k = 0; k < layout::kBufferWords; ++k)

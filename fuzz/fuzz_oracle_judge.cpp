@@ -22,7 +22,8 @@
 #include <exception>
 #include <string>
 
-#include "fuzz_input.hpp"
+#include "fuzz_check.hpp"
+#include "quadcheck/vectors/from_bytes.hpp"
 #include "quadcheck/core/kernel.hpp"
 #include "quadcheck/oracle/bounds.hpp"
 #include "quadcheck/oracle/oracle.hpp"
@@ -30,6 +31,7 @@
 namespace {
 
 namespace qf = quadcheck::fuzz;
+namespace qb = quadcheck::vectors::bytes;
 namespace core = quadcheck::core;
 namespace oracle = quadcheck::oracle;
 using oracle::Class;
@@ -48,7 +50,7 @@ void note(std::size_t) {}
 
 
 std::string context(const quadcheck::vectors::Vector& v, const core::Profile& p) {
-  return "\n  profile " + core::profile_name(p) + "\n  vector " + qf::describe(v);
+  return "\n  profile " + core::profile_name(p) + "\n  vector " + qb::describe(v);
 }
 
 std::string field_failures(const oracle::BoundsCheck& c) {
@@ -77,9 +79,9 @@ std::string field_failures(const oracle::BoundsCheck& c) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  qf::Bytes in(data, size);
-  const core::Profile prof = qf::pick_profile(in);
-  const quadcheck::vectors::Vector v = qf::build_vector(in, kMaxQuads);
+  qb::Bytes in(data, size);
+  const core::Profile prof = qb::pick_profile(in);
+  const quadcheck::vectors::Vector v = qb::build_vector(in, kMaxQuads);
 
   core::Trace tr;
   const core::Output out = core::evaluate(v.input(), prof, &tr);

@@ -90,29 +90,20 @@ void check_error(const qv::InputError& e, const std::string& path, std::size_t l
     fail(kTarget, std::string("reading as ") + as + ": what() is not file:line: message: " + what);
 }
 
-bool same_words(const core::Words8& a, const core::Words8& b) {
-  for (std::size_t k = 0; k < a.size(); ++k)
-    if (core::bits(a[k]) != core::bits(b[k])) return false;
-  return true;
-}
-
 bool same(const qv::Vector& a, const qv::Vector& b) {
   if (a.id != b.id || a.num_quads != b.num_quads || a.quads.size() != b.quads.size()) return false;
-  for (std::size_t k = 0; k < 3; ++k)
-    if (core::bits(a.ray.origin[k]) != core::bits(b.ray.origin[k]) ||
-        core::bits(a.ray.direction[k]) != core::bits(b.ray.direction[k]))
-      return false;
+  if (!core::same_words(a.ray.origin, b.ray.origin) || !core::same_words(a.ray.direction, b.ray.direction))
+    return false;
   for (std::size_t x = 0; x < a.quads.size(); ++x)
-    for (std::size_t k = 0; k < a.quads[x].size(); ++k)
-      if (core::bits(a.quads[x][k]) != core::bits(b.quads[x][k])) return false;
-  return same_words(a.out_init, b.out_init);
+    if (!core::same_words(a.quads[x], b.quads[x])) return false;
+  return core::same_words(a.out_init, b.out_init);
 }
 
 bool same(const qv::Result& a, const qv::Result& b) {
   if (a.id != b.id || a.status != b.status || a.backend != b.backend || a.profile != b.profile) return false;
   if (a.geometric.has_value() != b.geometric.has_value()) return false;
-  if (a.geometric && !same_words(*a.geometric, *b.geometric)) return false;
-  return same_words(a.words, b.words);
+  if (a.geometric && !core::same_words(*a.geometric, *b.geometric)) return false;
+  return core::same_words(a.words, b.words);
 }
 
 bool same(const qv::Provenance& a, const qv::Provenance& b) {

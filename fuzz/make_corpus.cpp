@@ -25,7 +25,8 @@
 #include <string>
 #include <vector>
 
-#include "fuzz_input.hpp"
+#include "fuzz_check.hpp"
+#include "quadcheck/vectors/from_bytes.hpp"
 #include "quadcheck/core/kernel.hpp"
 #include "quadcheck/oracle/oracle.hpp"
 #include "quadcheck/vectors/io.hpp"
@@ -34,6 +35,7 @@ namespace {
 
 namespace fs = std::filesystem;
 namespace qf = quadcheck::fuzz;
+namespace qb = quadcheck::vectors::bytes;
 namespace qv = quadcheck::vectors;
 namespace core = quadcheck::core;
 namespace oracle = quadcheck::oracle;
@@ -94,8 +96,8 @@ qv::Provenance header(const char* kind) {
 }
 
 qv::Vector decode(const Bytes& b, std::size_t max_quads) {
-  qf::Bytes in(b.data(), b.size());
-  return qf::build_vector(in, max_quads);
+  qb::Bytes in(b.data(), b.size());
+  return qb::build_vector(in, max_quads);
 }
 
 void vector_files(const fs::path& root, const std::vector<Bytes>& kernel_seeds) {
@@ -173,7 +175,7 @@ std::vector<Bytes> kernel_inputs(const fs::path& root) {
   std::set<std::string> seen;
   std::mt19937 rng(20240101u);
   // Hand-assembled: a grid ray and one quadric of each structured kind.
-  for (std::uint8_t kind = 0; kind < qf::kQuadKinds; ++kind) {
+  for (std::uint8_t kind = 0; kind < qb::kQuadKinds; ++kind) {
     const Bytes b{1, 1, 0, 0, 2, 1, 0, 0, 0, 1, kind, 3, 5, 2, 1, 4, 6, 3, 2, 1, 0, 0};
     c.add("structured-kind" + std::to_string(kind), b);
     kept.push_back(b);
@@ -207,9 +209,9 @@ void judge_inputs(const fs::path& root) {
     Bytes b = random_input(rng, mode, 20 + static_cast<std::size_t>(rng() % 100));
     // Byte 0 picks the profile; the vector starts at byte 1.
     b[1] = static_cast<std::uint8_t>((b[1] & 0xFEu) | mode);
-    qf::Bytes in(b.data(), b.size());
-    const core::Profile prof = qf::pick_profile(in);
-    const qv::Vector v = qf::build_vector(in, 4);
+    qb::Bytes in(b.data(), b.size());
+    const core::Profile prof = qb::pick_profile(in);
+    const qv::Vector v = qb::build_vector(in, 4);
     const core::Output o = core::evaluate(v.input(), prof);
     const qv::Result r = qv::core_result(v.id, o);
     oracle::Options opt;

@@ -171,10 +171,10 @@ rc::Gen<qv::Vector> gen_near_cap() {
     if (*rc::gen::arbitrary<bool>()) {
       qv::Coeffs s{};
       s[0] = 1;
-      s[9] = -qv::step_ulps(1.0e12F, *rc::gen::inRange(-32, 33));
+      s[9] = -core::step_ulps(1.0e12F, *rc::gen::inRange(-32, 33));
       return assemble(r, {s});
     }
-    const float x = qv::step_ulps(1000001.125F, *rc::gen::inRange(-8, 9));
+    const float x = core::step_ulps(1000001.125F, *rc::gen::inRange(-8, 9));
     return assemble(r, {sphere_dyadic({x, 0, 0}, 1, false), sphere_dyadic({x, 0, 0}, 1, false)});
   });
 }
@@ -185,7 +185,7 @@ rc::Gen<qv::Vector> gen_near_tie() {
     const auto c = *gen_centre();
     const float r = static_cast<float>(*rc::gen::inRange(1, 17)) / 4;
     qv::Coeffs s = sphere_dyadic(c, r, false), u = s;
-    u[9] = qv::step_ulps(u[9], *rc::gen::inRange(-3, 4));
+    u[9] = core::step_ulps(u[9], *rc::gen::inRange(-3, 4));
     core::Ray ray;
     ray.origin = {c[0] - 10, c[1] + static_cast<float>(*rc::gen::inRange(-8, 9)) / 16 * r, c[2]};
     ray.direction = {1, 0, 0};
@@ -247,14 +247,13 @@ std::string field_report(const char* name, const qo::FieldCheck& f) {
 }
 
 std::string all_fields(const qo::BoundsCheck& c) {
-  static const char* kNames[qo::kQuadFields] = {"A", "B", "C", "disc", "ds", "t0", "t1"};
   std::string s;
   for (std::size_t x = 0; x < c.quads.size(); ++x)
     for (std::size_t f = 0; f < qo::kQuadFields; ++f)
-      if (c.quads[x][f].defined) s += "  quad " + std::to_string(x) + " " + field_report(kNames[f], c.quads[x][f]);
+      if (c.quads[x][f].defined) s += "  quad " + std::to_string(x) + " " + field_report(qo::field_name(static_cast<qo::Field>(f)), c.quads[x][f]);
   if (c.same_hit) {
-    s += "  " + field_report("t", c.t);
-    for (std::size_t k = 0; k < 3; ++k) s += "  " + field_report("point", c.point[k]) + "  " + field_report("normal", c.normal[k]);
+    s += "  " + field_report(qo::field_name(qo::Field::kT), c.t);
+    for (std::size_t k = 0; k < 3; ++k) s += "  " + field_report(qo::field_name(qo::Field::kPoint), c.point[k]) + "  " + field_report(qo::field_name(qo::Field::kNormal), c.normal[k]);
   }
   return s;
 }

@@ -22,9 +22,8 @@ void log_ref(const char* what, const qo::Reference& r) {
 }
 
 bool same_words(const core::Words8& a, const core::Words8& b, std::size_t from, std::size_t to) {
-  for (std::size_t k = from; k < to; ++k)
-    if (core::bits(a[k]) != core::bits(b[k])) return false;
-  return true;
+  return core::same_words(std::span<const float>(a).subspan(from, to - from),
+                          std::span<const float>(b).subspan(from, to - from));
 }
 
 // The unit normal (words 4-6) after scaling the quadric by a factor: the
@@ -245,7 +244,7 @@ QC_PROP(GeometricTruth, InvariantUnderTranslation, 2000, ()) {
   for (std::size_t k = 0; k < 3; ++k) {  // point' = point + T, each rounded once
     const double want = a.point[k] + t[k];
     const float got = b.words[1 + k];
-    const double ulp = std::fabs(static_cast<double>(qv::step_ulps(got, 1)) - static_cast<double>(got));
+    const double ulp = std::fabs(static_cast<double>(core::step_ulps(got, 1)) - static_cast<double>(got));
     RC_ASSERT(std::fabs(static_cast<double>(got) - want) <= ulp + 1e-300);
   }
 }

@@ -128,13 +128,13 @@ inline std::string words_hex(const core::Words8& w) {
 // One float: a special value, a neighbour of one, a random bit pattern, or a
 // short dyadic (most shrink towards +0).
 inline rc::Gen<float> gen_float_any() {
-  const auto specials = qv::special_floats();
+  const auto specials = core::special_floats();
   return rc::gen::oneOf(
       rc::gen::map(rc::gen::inRange<std::size_t>(0, specials.size()),
                    [specials](std::size_t k) { return core::from_bits(specials[k].bits); }),
       rc::gen::map(rc::gen::pair(rc::gen::inRange<std::size_t>(0, specials.size()), rc::gen::inRange(-4, 5)),
                    [specials](const std::pair<std::size_t, int>& p) {
-                     return qv::step_ulps(core::from_bits(specials[p.first].bits), p.second);
+                     return core::step_ulps(core::from_bits(specials[p.first].bits), p.second);
                    }),
       rc::gen::map(rc::gen::arbitrary<std::uint32_t>(), [](std::uint32_t u) { return core::from_bits(u); }),
       rc::gen::map(rc::gen::inRange(-64, 65), [](int k) { return static_cast<float>(k) / 8.0F; }));

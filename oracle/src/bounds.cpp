@@ -101,8 +101,17 @@ const char* field_name(Field f) {
     case Field::kDs: return "ds";
     case Field::kT0: return "t0";
     case Field::kT1: return "t1";
+    case Field::kT: return "t";
+    case Field::kPoint: return "point";
+    case Field::kNormal: return "normal";
   }
   return "?";
+}
+
+std::vector<std::string> field_names() {
+  std::vector<std::string> v;
+  for (std::size_t f = 0; f < kFieldCount; ++f) v.emplace_back(field_name(static_cast<Field>(f)));
+  return v;
 }
 
 bool VectorBounds::at_risk_of(Decision d) const {

@@ -68,37 +68,24 @@ const char* class_name(Class c) {
 
 // ---- Metrics ---------------------------------------------------------------
 
-namespace {
-
-std::int64_t ordinal(std::uint32_t u) {
-  // Monotone in the value for non-NaN encodings; -0 and +0 both map to 0.
-  return (u & core::kSignBit) ? -static_cast<std::int64_t>(u & ~core::kSignBit) : static_cast<std::int64_t>(u);
-}
-
-bool is_hit(const core::Words8& w) { return core::bits(w[core::layout::kOutT]) != core::bits(-1.0F); }
-
-}  // namespace
-
 WordMetric word_metric(float kernel, float reference) {
   WordMetric m;
   const std::uint32_t a = core::bits(kernel), b = core::bits(reference);
   m.nan_kernel = core::is_nan_bits(a);
   m.nan_reference = core::is_nan_bits(b);
+  m.ulps = core::ulp_distance(kernel, reference);  // the one rule for +-0 and NaN (core/float_bits.hpp)
   if (m.nan_kernel || m.nan_reference) {
-    m.ulps = (m.nan_kernel && m.nan_reference) ? 0 : kNanUlps;
     m.bits = m.ulps == 0 ? 0.0 : 32.0;
     return m;
   }
-  const std::int64_t d = ordinal(a) - ordinal(b);
-  m.ulps = static_cast<std::uint64_t>(d < 0 ? -d : d);
-  m.zero_signs_differ = ordinal(a) == 0 && ordinal(b) == 0 && a != b;
+  m.zero_signs_differ = ((a | b) & ~core::kSignBit) == 0 && a != b;
   m.bits = std::log2(1.0 + static_cast<double>(m.ulps));
   return m;
 }
 
 Metrics metrics(const core::Words8& kernel, const Reference& ref) {
   Metrics m;
-  const bool hk = is_hit(kernel), hr = is_hit(ref.words);
+  const bool hk = core::is_hit(kernel), hr = core::is_hit(ref.words);
   m.hit_agrees = hk == hr;
   m.index_agrees = core::bits(kernel[core::layout::kOutIndex]) == core::bits(ref.words[core::layout::kOutIndex]);
   for (std::size_t k = 0; k < core::layout::kOutWords; ++k) m.words[k] = word_metric(kernel[k], ref.words[k]);
@@ -219,16 +206,15 @@ void attach_bound(Judgement& j, const vectors::Vector& v, const core::Trace& tr,
     j.ratio_t = ratio_of(h.t);
     for (std::size_t k = 0; k < 3; ++k) j.ratio_point[k] = ratio_of(h.point[k]), j.ratio_normal[k] = ratio_of(h.normal[k]);
     double w = 0;
-    auto take = [&](double r, const FieldCheck& f, const char* name) {
+    auto take = [&](double r, const FieldCheck& f, Field field, int k) {
       if (r == r) w = std::fmax(w, r);
       if ((f.defined && !f.within) || r > 1)
-        why += fmt("%s%s: error %.17g > bound %.17g", why.empty() ? "" : "; ", name, f.observed, f.bound);
+        why += fmt("%s%s%s: error %.17g > bound %.17g", why.empty() ? "" : "; ", field_name(field),
+                   k < 0 ? "" : fmt("[%d]", k).c_str(), f.observed, f.bound);
     };
-    take(j.ratio_t, h.t, "t");
-    static const char* kP[3] = {"point[0]", "point[1]", "point[2]"};
-    static const char* kN[3] = {"normal[0]", "normal[1]", "normal[2]"};
-    for (std::size_t k = 0; k < 3; ++k) take(j.ratio_point[k], h.point[k], kP[k]);
-    for (std::size_t k = 0; k < 3; ++k) take(j.ratio_normal[k], h.normal[k], kN[k]);
+    take(j.ratio_t, h.t, Field::kT, -1);
+    for (int k = 0; k < 3; ++k) take(j.ratio_point[k], h.point[k], Field::kPoint, k);
+    for (int k = 0; k < 3; ++k) take(j.ratio_normal[k], h.normal[k], Field::kNormal, k);
     j.worst_ratio = w;
   }
   if (!flip_flagged(j, j.bounds)) {
@@ -284,11 +270,7 @@ Judgement judge(const vectors::Vector& v, const vectors::Result& res, const Opti
 
   core::Trace tr;
   const core::Output model = core::evaluate(v.input(), opt.profile, &tr);
-  auto same_words = [](const core::Words8& x, const core::Words8& y) {
-    for (std::size_t k = 0; k < core::layout::kOutWords; ++k)
-      if (core::bits(x[k]) != core::bits(y[k])) return false;
-    return true;
-  };
+  using core::same_words;
   // The backend "oracle" (`eval --backend oracle`) writes reference (a) as its
   // words and (b) as its `geometric` words: those are its model.
   const bool oracle_backend = res.backend == kOracleBackend;
@@ -341,9 +323,7 @@ Judgement judge(const vectors::Vector& v, const vectors::Result& res, const Opti
   if (!j.backend_matches_model) {
     j.rounding = Class::kBackendMismatch;
   } else {
-    bool equal = true;
-    for (std::size_t k = 0; k < core::layout::kOutWords; ++k)
-      if (core::bits(res.words[k]) != core::bits(a.words[k])) equal = false;
+    const bool equal = same_words(res.words, a.words);
     const std::int32_t fi = tr.index, ai = a.index;
     if (equal) {
       j.rounding = Class::kAgreesExactly;

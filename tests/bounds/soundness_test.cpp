@@ -26,7 +26,7 @@
 #include <thread>
 #include <vector>
 
-#include "families.hpp"
+#include "quadcheck/vectors/stress.hpp"
 #include "quadcheck/oracle/bounds.hpp"
 #include "quadcheck/oracle/oracle.hpp"
 #include "quadcheck/reports/tightness.hpp"
@@ -34,14 +34,15 @@
 namespace quadcheck::bounds_test {
 namespace {
 
+using namespace vectors::stress;  // Family, Gen, family_name, profile_for
+
 using oracle::Class;
 using oracle::Decision;
 
 // Output fields of the table: the 7 per-quadric ones, then t, point, normal.
-constexpr int kFields = 10;
-const char* kFieldNames[kFields] = {"A", "B", "C", "disc", "ds", "t0", "t1", "t", "point", "normal"};
-
-std::vector<std::string> field_names() { return {kFieldNames, kFieldNames + kFields}; }
+constexpr int kFields = static_cast<int>(oracle::kFieldCount);
+const char* field_label(std::size_t f) { return oracle::field_name(static_cast<oracle::Field>(f)); }
+std::vector<std::string> field_names() { return oracle::field_names(); }
 
 // Per worker: the tightness tally (reports/tightness.hpp, as `quadcheck
 // bounds` uses it) and the flip counts.
@@ -109,7 +110,7 @@ void soundness(oracle::BoundMethod method, double base) {
         for (std::size_t x = 0; x < c.quads.size(); ++x)
           for (std::size_t f = 0; f < oracle::kQuadFields; ++f)
             if (c.quads[x][f].defined && !c.quads[x][f].within)
-              std::fprintf(stderr, "  quad %zu %s: bound %.17g observed %.17g\n", x, kFieldNames[f],
+              std::fprintf(stderr, "  quad %zu %s: bound %.17g observed %.17g\n", x, field_label(f),
                            c.quads[x][f].bound, c.quads[x][f].observed);
         auto rep = [](const char* n, const oracle::FieldCheck& f) {
           if (f.defined && !f.within) std::fprintf(stderr, "  %s: bound %.17g observed %.17g\n", n, f.bound, f.observed);
@@ -165,11 +166,11 @@ void soundness(oracle::BoundMethod method, double base) {
       const reports::TightnessCell* c = tally.cell(family_name(fam), static_cast<std::size_t>(k));
       if (!c || c->ratios.size() <= 100) continue;
       const double med = reports::quantile(c->ratios, 0.5);
-      EXPECT_LT(med, 10.0) << family_name(fam) << " " << kFieldNames[k];
+      EXPECT_LT(med, 10.0) << family_name(fam) << " " << field_label(static_cast<std::size_t>(k));
       // The enclosure's half width is a few 2^-50 of the terms' magnitudes,
       // the typical error a fraction of 2^-24 of them.
       if (method == oracle::BoundMethod::kEnclosure) {
-        EXPECT_LT(med, 1.0 + 1e-6) << family_name(fam) << " " << kFieldNames[k];
+        EXPECT_LT(med, 1.0 + 1e-6) << family_name(fam) << " " << field_label(static_cast<std::size_t>(k));
       }
     }
   }

@@ -104,7 +104,7 @@ TEST_F(Campaign, OddReadFlipsExactlyTheNormalOfEveryHit) {
   std::uint64_t hits = 0;
   for (const auto& [id, b] : base) {
     const auto& o = odd.at(id);
-    const bool hit = core::bits(b.words[0]) != core::bits(-1.0F) && b.status == core::Status::kOk;
+    const bool hit = core::is_hit(b.words) && b.status == core::Status::kOk;
     for (std::size_t w : {0u, 1u, 2u, 3u, 7u})
       EXPECT_EQ(core::bits(o.words[w]), core::bits(b.words[w])) << id << " word " << w;
     for (std::size_t w : {4u, 5u, 6u}) {

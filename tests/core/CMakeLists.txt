@@ -1,7 +1,7 @@
 # Unit tests of the core model (label unit). See each source's header comment.
 
 quadcheck_add_test(NAME core_unit_tests
-  SOURCES kernel_branches_test.cpp invsqrt_test.cpp profile_test.cpp float_semantics_test.cpp
+  SOURCES kernel_branches_test.cpp invsqrt_test.cpp profile_test.cpp float_semantics_test.cpp float_bits_test.cpp
   LIBS quadcheck::core
   LABELS unit)
 

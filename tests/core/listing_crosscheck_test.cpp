@@ -38,12 +38,8 @@ std::uint64_t env_u64(const char* name, std::uint64_t dflt) {
   return v && *v ? std::strtoull(v, nullptr, 0) : dflt;
 }
 
-constexpr std::array<std::uint32_t, 30> kSpecials{
-    0x00000000u, 0x80000000u, 0x7F800000u, 0xFF800000u, 0x7FC00000u, 0xFFC00000u,
-    0x7F800001u, 0xFFBFFFFFu, 0x7FC12345u, 0x00000001u, 0x80000001u, 0x007FFFFFu,
-    0x807FFFFFu, 0x00800000u, 0x80800000u, 0x7F7FFFFFu, 0xFF7FFFFFu, 0x3F800000u,
-    0xBF800000u, 0x3A51B717u, 0x3A51B718u, 0x3A51B716u, 0x49742402u, 0x49742401u,
-    0x40000000u, 0x3F000000u, 0x5F3759DFu, 0x1F800000u, 0x60000000u, 0x00400000u};
+// The special values of core/float_bits.hpp.
+const auto kSpecials = core::special_floats();
 
 struct Gen {
   std::mt19937_64 rng;
@@ -53,7 +49,7 @@ struct Gen {
   int irange(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); }
   float uni(float lo, float hi) { return std::uniform_real_distribution<float>(lo, hi)(rng); }
   bool chance(double p) { return std::bernoulli_distribution(p)(rng); }
-  float special() { return core::from_bits(kSpecials[static_cast<std::size_t>(irange(0, kSpecials.size() - 1))]); }
+  float special() { return core::from_bits(kSpecials[static_cast<std::size_t>(irange(0, static_cast<int>(kSpecials.size()) - 1))].bits); }
   // sign * [1,2) * 2^e, e in [lo, hi]
   float mixed(int lo, int hi) {
     // one draw per statement: the order of draws is fixed whatever the compiler
@@ -404,7 +400,7 @@ TEST(CoreListing, InvSqrtMatchesTheListing) {
   std::uint64_t even_only = 0, odd_only = 0;
   int failures = 0;
   for (std::uint32_t k = 0; k < 200000 && failures < 5; ++k) {
-    std::uint32_t u = k < kSpecials.size() ? kSpecials[k] : g.u32();
+    std::uint32_t u = k < kSpecials.size() ? kSpecials[k].bits : g.u32();
     if (k % 3 == 0) u &= 0x7FFFFFFFu;  // favour positive inputs, the kernel's norm2
     const float x = core::from_bits(u);
     const float l32 = quadcheck_listing_int32_invsqrt(x);

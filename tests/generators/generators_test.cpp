@@ -129,15 +129,6 @@ TEST(Rays, AsymptoticDirectionsMakeANearZero) {
   }
 }
 
-TEST(Specials, StepUlpsWalksTheRealLine) {
-  EXPECT_EQ(core::bits(qv::step_ulps(0.0F, -1)), 0x80000000u);
-  EXPECT_EQ(core::bits(qv::step_ulps(-0.0F, 1)), 0x00000000u);
-  EXPECT_EQ(core::bits(qv::step_ulps(0.0F, 1)), 0x00000001u);
-  EXPECT_EQ(core::bits(qv::step_ulps(1.0F, 1)), 0x3F800001u);
-  EXPECT_EQ(core::bits(qv::step_ulps(core::from_bits(0x7F7FFFFFu), 5)), 0x7F800000u);
-  EXPECT_EQ(core::bits(qv::step_ulps(core::from_bits(0x7FC12345u), 3)), 0x7FC12345u);
-  EXPECT_EQ(core::bits(qv::float_from_fields(true, 0, 1)), 0x80000001u);
-}
 
 TEST(Sets, DeterministicPerSeedForEveryRayKind) {
   for (const auto& rk : qv::ray_kinds()) {

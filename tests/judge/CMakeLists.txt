@@ -5,3 +5,9 @@ quadcheck_add_test(NAME test_judge_cli
   LABELS unit)
 target_compile_definitions(test_judge_cli PRIVATE QUADCHECK_EXE="$<TARGET_FILE:quadcheck>")
 add_dependencies(test_judge_cli quadcheck)
+
+# The judge library in process (no files): summaries, merges, JSON.
+quadcheck_add_test(NAME test_judge_lib
+  SOURCES test_judge_lib.cpp
+  LIBS quadcheck::judge quadcheck::vectors quadcheck::core
+  LABELS unit)

@@ -216,6 +216,9 @@ std::string empty_line(const std::string& id) {
 
 }  // namespace
 
+// J.jsonl -> J.summary.json
+std::string qj_summary(const std::string& j) { return j.substr(0, j.size() - 6) + ".summary.json"; }
+
 TEST(IndependentModel, InverseSqrtReadings) {
   // Cross-check of normal_word() against a second derivation (Python, exact
   // fractions and float32 rounding by struct): k = 1 agrees at 0xBF7F910F
@@ -737,4 +740,20 @@ TEST(Judge, BadInputExitsTwoWithFileLineAndNoOutput) {
   // ... which --profile overrides.
   p = run_qc(dir, judge + " --profile intended");
   EXPECT_EQ(p.status, 0) << p.err;
+  fs::remove(j);
+  fs::remove(qj_summary(j));
+  write_file(j, "old\n");
+
+  // Results that name no profile (a board's or C simulation's) are not judged
+  // under a guessed one: exit 2 with the reason, unless --profile says which.
+  write_file(r, result_line("a").replace(result_line("a").find("\"intended\""), 10, "\"\""));
+  p = run_qc(dir, judge);
+  EXPECT_EQ(p.status, 2);
+  EXPECT_EQ(p.err.rfind(r + ":1: the results name no profile", 0), 0u) << p.err;
+  EXPECT_NE(p.err.find("pass --profile"), std::string::npos) << p.err;
+  EXPECT_EQ(std::count(p.err.begin(), p.err.end(), '\n'), 1) << p.err;
+  check_clean();
+  p = run_qc(dir, judge + " --profile hw-ftz");
+  EXPECT_EQ(p.status, 0) << p.err;
+  EXPECT_NE(read_file(qj_summary(j)).find("\"profile\": \"hw-ftz\""), std::string::npos);
 }

@@ -98,7 +98,7 @@ constexpr std::size_t array_text_size(std::size_t n) { return 2 + n * (kBitsText
 // "point":[..],"normal":[..],"index":.. Same rule as core::Output::hit().
 void append_decoded(std::string& out, const core::Words8& w) {
   using namespace core::layout;
-  const bool hit = core::bits(w[kOutT]) != core::bits(-1.0F);
+  const bool hit = core::is_hit(w);
   out += hit ? ",\"hit\":true,\"t\":" : ",\"hit\":false,\"t\":";
   append_decimal(out, w[kOutT]);
   out += ",\"point\":[";

@@ -223,7 +223,7 @@ Vector base_hit(std::string id) { return make(std::move(id), {0, 0, -5}, {0, 0, 
 void special_vectors(const VectorSink& sink) {
   static constexpr const char* kRayNames[6] = {"px", "py", "pz", "dx", "dy", "dz"};
   static constexpr const char* kCoefNames[10] = {"a", "b", "c", "d", "e", "f", "g", "h", "i", "j"};
-  for (const auto& s : special_floats()) {  // every class of float value (specials.cpp)
+  for (const auto& s : core::float_class_specials()) {  // every class of float value
     const std::string hex = format_bits(s.bits);
     for (std::size_t k = 0; k < 6; ++k) {
       Vector v = base_hit(std::string("special/ray.") + kRayNames[k] + "=" + hex);
@@ -243,7 +243,7 @@ void special_vectors(const VectorSink& sink) {
                                          "quiet NaN, payload", "-quiet NaN (x86 default)",
                                          "signalling NaN, payload 1", "-signalling NaN, payload"};
   for (std::size_t k = 0; k < 8; ++k)
-    for (const auto& s : special_floats())
+    for (const auto& s : core::float_class_specials())
       if (s.what == kKept[k]) miss.out_init[k] = core::from_bits(s.bits);
   sink(miss);
 }

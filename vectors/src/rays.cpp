@@ -283,11 +283,11 @@ void generate_surfaces(const QuadricKind* kind, const GenOptions& opt, const Vec
       const auto w = static_cast<std::size_t>(rng.below(16));
       float& slot = w < 3 ? v.ray.origin[w] : w < 6 ? v.ray.direction[w - 3] : v.quads[0][w - 6];
       if (rng.coin(0.7)) {
-        const auto sp = special_floats();
+        const auto sp = core::float_class_specials();
         slot = core::from_bits(sp[rng.below(sp.size())].bits);
       } else {
         const std::int64_t k = rng.between(1, 8);
-        slot = step_ulps(slot, rng.coin() ? k : -k);
+        slot = core::step_ulps(slot, rng.coin() ? k : -k);
       }
       v.id = id + "/" + kWords[w] + "=" + format_bits(core::bits(slot));
       sink(v);

@@ -63,7 +63,7 @@ struct Output {
   Words8 words{};
   Status status = Status::kOk;
 
-  bool hit() const { return bits(words[layout::kOutT]) != bits(-1.0F); }
+  bool hit() const { return is_hit(words); }
 };
 
 // ---- Trace ---------------------------------------------------------------

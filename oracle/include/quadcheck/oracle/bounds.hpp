@@ -148,9 +148,15 @@ struct FieldCheck {
   bool within = true;
 };
 
-enum class Field : std::uint8_t { kA, kB, kC, kDisc, kDs, kT0, kT1 };
+// The output fields of the bounds, the error checks and the judgement line:
+// the per-quadric ones (kA .. kT1, kQuadFields of them), then the hit's t,
+// point and normal. field_name() is their one spelling.
+enum class Field : std::uint8_t { kA, kB, kC, kDisc, kDs, kT0, kT1, kT, kPoint, kNormal };
 inline constexpr std::size_t kQuadFields = 7;
+inline constexpr std::size_t kFieldCount = 10;
 const char* field_name(Field f);
+// All kFieldCount names in order (the columns of `quadcheck bounds`).
+std::vector<std::string> field_names();
 
 struct BoundsCheck {
   bool defined = false;

@@ -158,10 +158,10 @@ Reference reference(const vectors::Vector& v, Which which, const Options& opt = 
 
 // ---- Metrics ---------------------------------------------------------------
 
-// Distance between two float words. Finite values and infinities are ordered
-// by encoding (-0 and +0 are the same point: distance 0, zero_signs_differ
-// set); a NaN is never a distance: both NaN -> 0, one NaN -> kNanUlps.
-inline constexpr std::uint64_t kNanUlps = ~std::uint64_t{0};
+// Distance between two float words: core::ulp_distance (core/float_bits.hpp:
+// -0 and +0 are the same point, distance 0, zero_signs_differ set; both NaN
+// -> 0, one NaN -> kNanUlps).
+inline constexpr std::uint64_t kNanUlps = core::kNanUlps;
 struct WordMetric {
   std::uint64_t ulps = 0;
   double bits = 0;            // Herbie bits log2(1 + ulps); 32 for kNanUlps

@@ -199,21 +199,6 @@ Vec3 asymptotic_direction(const Mat4& m, bool& exists);
 void generate_surfaces(const QuadricKind* kind, const GenOptions& opt, const VectorSink& sink);
 std::string surfaces_params_json(const QuadricKind* kind, const GenOptions& opt);
 
-// ---- Special floats (specials.cpp) -----------------------------------------
-
-struct SpecialFloat {
-  std::uint32_t bits;
-  std::string_view what;
-};
-// +-0, subnormals (min, mid, max), min normal, +-1, largest finite, +-inf,
-// quiet and signalling NaNs with payloads, both signs.
-std::span<const SpecialFloat> special_floats();
-// The float k steps away from x in the order of the real line (k > 0 up):
-// -0 and +0 are one step apart; saturates at +-inf; a NaN is returned as is.
-float step_ulps(float x, std::int64_t k);
-// A float from its fields: sign, biased exponent (0..255), fraction (23 bits).
-constexpr float float_from_fields(bool negative, std::uint32_t exponent, std::uint32_t fraction) {
-  return core::from_bits((negative ? core::kSignBit : 0u) | ((exponent & 0xFFu) << 23) | (fraction & core::kFracMask));
-}
+// Special floats, step_ulps and float_from_fields: core/float_bits.hpp.
 
 }  // namespace quadcheck::vectors

@@ -1,5 +1,6 @@
-// fuzz/fuzz_input.hpp - turns fuzzer bytes into kernel inputs (shared by
-// fuzz_kernel_diff and fuzz_oracle_judge).
+// quadcheck vectors: structured vectors from a byte string (the generator of
+// the fuzz targets fuzz_kernel_diff and fuzz_oracle_judge and of their seed
+// corpora; any byte string, the empty one included, is one vector).
 //
 // Byte layout (every read past the end yields zero bytes, so every input,
 // the empty one included, decodes to exactly one vector):
@@ -36,14 +37,13 @@
 #include <cstdlib>
 #include <string>
 
-#include "fuzz_check.hpp"
 #include "quadcheck/core/float_bits.hpp"
 #include "quadcheck/core/kernel.hpp"
 #include "quadcheck/core/layout.hpp"
 #include "quadcheck/core/profile.hpp"
 #include "quadcheck/vectors/vector.hpp"
 
-namespace quadcheck::fuzz {
+namespace quadcheck::vectors::bytes {
 
 namespace core = quadcheck::core;
 namespace layout = quadcheck::core::layout;
@@ -76,30 +76,15 @@ class Bytes {
 // Values that sit on the kernel's edges: zeros, infinities, NaNs with
 // payloads and signs, subnormal extremes, FLT_MIN/MAX, the epsilon and its
 // neighbours, float(1000000.1) and its neighbours, the inverse-sqrt magic.
-inline constexpr std::array<std::uint32_t, 32> kSpecials{
-    0x00000000u, 0x80000000u, 0x7F800000u, 0xFF800000u, 0x7FC00000u, 0xFFC00000u, 0x7F800001u,
-    0xFFBFFFFFu, 0x7FC0BEEFu, 0x00000001u, 0x80000001u, 0x007FFFFFu, 0x807FFFFFu, 0x00800000u,
-    0x80800000u, 0x7F7FFFFFu, 0xFF7FFFFFu, 0x3F800000u, 0xBF800000u, 0x3A51B716u, 0x3A51B717u,
-    0x3A51B718u, 0x49742401u, 0x49742402u, 0x49742403u, 0x5F3759DFu, 0x00400000u, 0x1F800000u,
-    0x5F800000u, 0x3F7FFFFFu, 0x3F800001u, 0x34000000u};
-
-inline float special(std::uint8_t k) { return core::from_bits(kSpecials[k % kSpecials.size()]); }
+inline float special(std::uint8_t k) {
+  const auto sp = core::special_floats();  // core/float_bits.hpp
+  return core::from_bits(sp[k % sp.size()].bits);
+}
 
 // 2^e as a float, e clamped to [-149, 127] (exact: subnormal powers included).
 inline float pow2(int e) {
   e = std::clamp(e, -149, 127);
   return std::ldexp(1.0F, e);
-}
-
-// A float k ulps away from x (by encoding; crosses zero through the sign).
-inline float ulps_away(float x, int k) {
-  const std::uint32_t u = core::bits(x);
-  const std::uint32_t mag = u & ~core::kSignBit;
-  const bool neg = (u & core::kSignBit) != 0;
-  // Signed position on the line of encodings: -mag for negatives.
-  const std::int64_t pos = (neg ? -static_cast<std::int64_t>(mag) : static_cast<std::int64_t>(mag)) + k;
-  const std::uint32_t m = static_cast<std::uint32_t>(pos < 0 ? -pos : pos);
-  return core::from_bits(pos < 0 ? (m | core::kSignBit) : m);
 }
 
 enum class RayKind : std::uint8_t {
@@ -185,7 +170,7 @@ struct Builder {
         break;
       }
       case RayKind::kFromEps:
-        o = {ulps_away(-static_cast<float>(core::kEpsilon), in.small(-4, 4)), 0.0F, 0.0F};
+        o = {core::step_ulps(-static_cast<float>(core::kEpsilon), in.small(-4, 4)), 0.0F, 0.0F};
         d = {1.0F, 0.0F, 0.0F};
         break;
     }
@@ -284,15 +269,15 @@ struct Builder {
       case QuadKind::kEpsRoots: {
         // (x - r0)(x - r1): a = 1, d = -(r0 + r1)/2, j = r0 r1.
         const float eps = static_cast<float>(core::kEpsilon);
-        const float r0 = ulps_away(eps, in.small(-6, 6));
-        const float r1 = in.u8() & 1 ? ulps_away(eps, in.small(-6, 6)) : grid();
+        const float r0 = core::step_ulps(eps, in.small(-6, 6));
+        const float r1 = in.u8() & 1 ? core::step_ulps(eps, in.small(-6, 6)) : grid();
         q[layout::kA] = 1.0F;
         q[layout::kD] = -0.5F * (r0 + r1);
         q[layout::kJ] = r0 * r1;
         break;
       }
       case QuadKind::kCapRoot: {
-        const float R = ulps_away(core::kInitialTFinal, in.small(-4, 4));
+        const float R = core::step_ulps(core::kInitialTFinal, in.small(-4, 4));
         q[layout::kA] = 1.0F;
         q[layout::kD] = -R;
         q[layout::kJ] = R * R;
@@ -333,7 +318,7 @@ struct Builder {
                                                  : v.quads[(w - 6) / 10][(w - 6) % 10];
       const std::uint8_t op = in.u8();
       switch (op % 4) {
-        case 0: x = ulps_away(x, static_cast<int>(op >> 2) % 9 - 4); break;
+        case 0: x = core::step_ulps(x, static_cast<int>(op >> 2) % 9 - 4); break;
         case 1: x = core::negate(x); break;
         case 2: x = special(static_cast<std::uint8_t>(op >> 2)); break;
         default: x = x * pow2(static_cast<int>(op >> 2) - 32); break;
@@ -414,4 +399,4 @@ inline std::string describe(const vectors::Vector& v) {
   return s;
 }
 
-}  // namespace quadcheck::fuzz
+}  // namespace quadcheck::vectors::bytes

@@ -1,5 +1,5 @@
-// tests/bounds: vector families for the soundness and tightness tests of
-// oracle::bound(). Typical scenes and the adversarial cases of the issue:
+// quadcheck vectors: stress families, the adversarial vectors of the soundness
+// and tightness tests of oracle::bound(). Typical scenes and the adversarial cases of the issue:
 // A near 0, disc near 0, roots near eps, cancellation in -B + sqrt(disc),
 // huge exponent spans, subnormals, rays with components of mixed magnitudes,
 // candidates near the cap, near-ties between quadrics, random bit patterns.
@@ -15,9 +15,8 @@
 #include "quadcheck/vectors/random.hpp"
 #include "quadcheck/vectors/vector.hpp"
 
-namespace quadcheck::bounds_test {
+namespace quadcheck::vectors::stress {
 
-using vectors::Coeffs;
 
 enum class Family : int {
   kTypical,
@@ -237,4 +236,4 @@ inline const core::Profile& profile_for(std::uint64_t i) {
   return ps[i % 5];
 }
 
-}  // namespace quadcheck::bounds_test
+}  // namespace quadcheck::vectors::stress
