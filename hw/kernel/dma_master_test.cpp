@@ -1,6 +1,6 @@
 // The device under test: the kernel `dma_master_test` transcribed VERBATIM
 // from the appendix "Ray-Quadratic Intersection HLS Code" of the paper
-// (/work/shared/seed/000_001137211c8e71ac.txt, text lines 844-1014).
+// "Accelerating Quadratic-Based Ray Casting Using an FPGA" (its appendix).
 //
 // Reassembly, the only edits made (everything below this comment is the
 // listing, character for character, apart from the whitespace noted):

@@ -30,7 +30,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import qcfiles  # noqa: E402
 
 # ---- The IP's AXI-Lite register map -------------------------------------------
-# Source: /work/shared/notes/platform-facts.md, "Driving the IP from PYNQ": the
+# Sources: AMD UG1399 (the s_axilite register map) and the PYNQ docs (Overlay, MMIO): the
 # map Vitis HLS generates for `void dma_master_test(volatile float *arr, int
 # num_quads)` with `s_axilite port=return`, `s_axilite port=num_quads` and
 # `m_axi port=arr offset=slave`, with the default 64-bit m_axi addresses.

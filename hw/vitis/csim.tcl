@@ -8,8 +8,8 @@
 #   QC_BACKEND   backend name in the results    (default vitis-csim)
 #   QC_SYNTH     1: also csynth_design and export the IP for Vivado (optional)
 #
-# The Tcl flow of UG1399 as noted in /work/shared/notes/platform-facts.md
-# ("Test bench and scripted C simulation"). NOT RUN: Vitis HLS is not
+# The Tcl flow of AMD UG1399 (Vitis HLS user guide: the test bench and
+# scripted C simulation). NOT RUN: Vitis HLS is not
 # installed on the machine this was written on (docs/hardware.md).
 set here [file dirname [file normalize [info script]]]
 set root [file normalize [file join $here .. ..]]
@@ -42,7 +42,7 @@ csim_design -argv "--backend $backend $vectors $results"
 
 if {[info exists ::env(QC_SYNTH)] && $::env(QC_SYNTH) eq "1"} {
   # Rule out fused multiply-adds, which the C model does not have
-  # (platform-facts: whether they are inferred by default is UNCONFIRMED).
+  # (UG1399 config_op; whether they are inferred by default is UNCONFIRMED).
   config_op fmadd -impl none
   csynth_design
   export_design -format ip_catalog

@@ -50,12 +50,21 @@ const char* class_name(Class c) {
     case Class::kFlipEpsT0: return "flip_eps_t0";
     case Class::kFlipNearest: return "flip_nearest";
     case Class::kFlipCap: return "flip_cap";
+    case Class::kOverflowA: return "overflow_a";
+    case Class::kOverflowB: return "overflow_b";
+    case Class::kOverflowC: return "overflow_c";
+    case Class::kOverflowDisc: return "overflow_disc";
+    case Class::kOverflowRoot: return "overflow_root";
+    case Class::kOverflowHitPoint: return "overflow_hit_point";
+    case Class::kOverflowGradient: return "overflow_gradient";
+    case Class::kOverflowNorm2: return "overflow_norm2";
     case Class::kGeomLinearSkipped: return "geom_linear_skipped";
     case Class::kGeomNegativeAFarRoot: return "geom_negative_a_far_root";
     case Class::kGeomNegativeAInsideSkipped: return "geom_negative_a_inside_skipped";
     case Class::kGeomEpsBoundary: return "geom_eps_boundary";
     case Class::kGeomBeyondCap: return "geom_beyond_cap";
     case Class::kGeomNormalReversed: return "geom_normal_reversed";
+    case Class::kGeomUnnormalisedNormal: return "geom_unnormalised_normal";
     case Class::kDomainCountNegative: return "domain_num_quads_negative";
     case Class::kDomainCountAbove50: return "domain_num_quads_above_50";
     case Class::kDomainCoeffsMissing: return "domain_coefficients_missing";
@@ -139,6 +148,94 @@ Class flip_of(core::Branch kernel, core::Branch exact) {
   return Class::kUnexplained;
 }
 
+std::string fmt(const char* f, auto... args) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, f, args...);
+  return buf;
+}
+
+// ---- Overflow and invalid operations (Class::kOverflow*) ----------------------
+
+bool finite(float x) { return std::isfinite(x); }
+
+struct NonFinite {
+  Class cls = Class::kAgreesExactly;  // kAgreesExactly: none
+  std::string what;                   // the first operation, with its value
+};
+
+// The first inf or NaN among a quadric's float values on the path to a
+// decision: `test` is the kernel's test whose outcome matters (0 A == 0,
+// 1 disc < 0, 2 t1 < eps, 3 t0 > eps), or -1 for the value the quadric leaves
+// in t_finals (its branch's tests and the root it keeps).
+NonFinite quad_nonfinite(const core::QuadTrace& q, int test) {
+  using core::Branch;
+  auto op = [](Class c, const char* what, float v) { return NonFinite{c, fmt("%s = %a", what, static_cast<double>(v))}; };
+  if (!finite(q.A)) return op(Class::kOverflowA, "A (sum of coefficient x direction products)", q.A);
+  if (test == 0 || (test < 0 && q.branch == Branch::kAZero)) return {};
+  if (!finite(q.B)) return op(Class::kOverflowB, "B (2 x sum of coefficient x origin x direction products)", q.B);
+  if (!finite(q.C)) return op(Class::kOverflowC, "C (sum of coefficient x origin products)", q.C);
+  if (!finite(q.disc)) {
+    const float bb = q.B * q.B, ac = 4.0F * q.A * q.C;
+    const char* first = !finite(bb) ? "B*B" : !finite(ac) ? "4*A*C" : "B*B - 4*A*C";
+    NonFinite r = op(Class::kOverflowDisc, "disc = B*B - 4*A*C", q.disc);
+    r.what += fmt(" (first non-finite: %s)", first);
+    return r;
+  }
+  if (test == 1 || (test < 0 && q.branch == Branch::kDiscNegative)) return {};
+  const bool t1_matters = test == 2 || (test < 0 && q.branch != Branch::kNearRoot);
+  const bool t0_matters = test == 3 || (test < 0 && q.branch == Branch::kNearRoot);
+  if (t1_matters && !finite(q.t1)) return op(Class::kOverflowRoot, "t1 = (-B + sqrt(disc)) / (2*A)", q.t1);
+  if (t0_matters && !finite(q.t0)) return op(Class::kOverflowRoot, "t0 = (-B - sqrt(disc)) / (2*A)", q.t0);
+  return {};
+}
+
+// The first inf or NaN in the kernel's hit: point, gradient, |n|^2.
+NonFinite hit_nonfinite(const core::Trace& tr) {
+  static const char* kP[3] = {"point x = ox + t*dx", "point y = oy + t*dy", "point z = oz + t*dz"};
+  static const char* kN[3] = {"gradient n_x", "gradient n_y", "gradient n_z"};
+  if (tr.index < 0) return {};
+  for (std::size_t k = 0; k < 3; ++k)
+    if (!finite(tr.point[k])) return {Class::kOverflowHitPoint, fmt("%s = %a", kP[k], static_cast<double>(tr.point[k]))};
+  for (std::size_t k = 0; k < 3; ++k)
+    if (!finite(tr.gradient[k])) return {Class::kOverflowGradient, fmt("%s = %a", kN[k], static_cast<double>(tr.gradient[k]))};
+  if (!finite(tr.norm2)) return {Class::kOverflowNorm2, fmt("|n|^2 = n_x^2 + n_y^2 + n_z^2 = %a", static_cast<double>(tr.norm2))};
+  return {};
+}
+
+// The kernel's test index of a flip class (-1 for the others).
+int flip_test(Class c) {
+  switch (c) {
+    case Class::kFlipAZero: return 0;
+    case Class::kFlipDiscSign: return 1;
+    case Class::kFlipEpsT1: return 2;
+    case Class::kFlipEpsT0: return 3;
+    default: return -1;
+  }
+}
+
+// Why |n|^2 put the kernel's normal outside the unit length: its class.
+std::string norm2_cause(const core::Trace& tr, const core::Profile& p) {
+  const float n2 = tr.norm2;
+  const std::uint32_t u = core::bits(n2);
+  const bool grad_finite = finite(tr.gradient[0]) && finite(tr.gradient[1]) && finite(tr.gradient[2]);
+  std::string c;
+  if (!grad_finite) c = "infinite (the gradient is not finite)";
+  else if (core::is_nan_bits(u)) c = "NaN";
+  else if ((u & ~core::kSignBit) == core::kExpMask) c = "overflowed (finite gradient, infinite sum of squares)";
+  else if ((u & ~core::kSignBit) == 0) c = "zero (the squares of the gradient underflowed or the gradient is zero)";
+  else if (core::is_subnormal_bits(u)) c = "subnormal";
+  else if ((u & core::kExpMask) == 0x0080'0000u && p.sub == core::Subnormals::kFlushToZero)
+    c = "in the lowest normal binade, whose half is flushed to zero inside the inverse square root";
+  else c = "normal (the inverse square root's accurate range)";
+  return fmt("kernel |n|^2 = %a: %s", static_cast<double>(n2), c.c_str());
+}
+
+// | |n| - 1 | of a reference's normal words, as doubles.
+double length_error(const core::Words8& w) {
+  const double x = w[core::layout::kOutNormal], y = w[core::layout::kOutNormal + 1], z = w[core::layout::kOutNormal + 2];
+  return std::fabs(std::sqrt(x * x + y * y + z * z) - 1.0);
+}
+
 bool same_value(const QuadInfo& q, Candidate a, Candidate b) {
   if (a == b) return true;
   const bool roots = (a == Candidate::kSmaller || a == Candidate::kLarger) &&
@@ -157,11 +254,6 @@ Class domain_class(Domain d) {
   return Class::kUnexplained;
 }
 
-std::string fmt(const char* f, auto... args) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf, f, args...);
-  return buf;
-}
 
 // error / bound: 0 when the error is 0 or the bound infinite, +inf when the
 // bound is 0 and the error is not; NaN when the field is not defined.
@@ -230,6 +322,12 @@ void attach_bound(Judgement& j, const vectors::Vector& v, const core::Trace& tr,
 }  // namespace
 
 // ---- Flips and their flags (oracle.hpp) ---------------------------------------
+
+bool is_overflow(Class c) {
+  return c == Class::kOverflowA || c == Class::kOverflowB || c == Class::kOverflowC || c == Class::kOverflowDisc ||
+         c == Class::kOverflowRoot || c == Class::kOverflowHitPoint || c == Class::kOverflowGradient ||
+         c == Class::kOverflowNorm2;
+}
 
 bool is_flip(Class c) {
   return c == Class::kFlipAZero || c == Class::kFlipDiscSign || c == Class::kFlipEpsT1 || c == Class::kFlipEpsT0 ||
@@ -305,8 +403,12 @@ Judgement judge(const vectors::Vector& v, const vectors::Result& res, const Opti
   if (same_hit) {
     const bool reversed = a.index >= 0 && a.normal_defined && opt.profile.read == core::InvSqrtRead::kLp64 &&
                           (opt.profile.beyond & 1u) != 0;
-    j.geometry = reversed ? Class::kGeomNormalReversed : Class::kAgreesExactly;
-    j.geometry_quad = reversed ? a.index : -1;
+    // Not !(<=): a NaN length error is unnormalised too.
+    const bool unnormalised = a.index >= 0 && a.normal_defined && !(length_error(a.words) <= kNormalLengthTolerance);
+    j.geometry = unnormalised ? Class::kGeomUnnormalisedNormal
+                 : reversed   ? Class::kGeomNormalReversed
+                              : Class::kAgreesExactly;
+    j.geometry_quad = unnormalised || reversed ? a.index : -1;
   } else if (b.index >= 0 && at(b.index).geometry != Class::kAgreesExactly) {
     j.geometry = at(b.index).geometry, j.geometry_quad = b.index;
   } else if (a.index >= 0 && at(a.index).geometry != Class::kAgreesExactly) {
@@ -340,6 +442,31 @@ Judgement judge(const vectors::Vector& v, const vectors::Result& res, const Opti
     }
   }
 
+  // Overflow or invalid operations from finite inputs (the domain has none):
+  // the first inf or NaN on the path of the divergence, instead of the flip
+  // or rounding it caused. A flip's path is its test's operands; otherwise
+  // the kernel's winner (values and hit), then (a)'s winner.
+  NonFinite overflow;
+  std::int32_t overflow_quad = -1;
+  if (j.backend_matches_model && j.rounding != Class::kAgreesExactly && j.rounding != Class::kUnexplained) {
+    auto try_quad = [&](std::int32_t x, int test) {
+      if (overflow.cls != Class::kAgreesExactly || x < 0) return;
+      overflow = quad_nonfinite(tr.quads[static_cast<std::size_t>(x)], test);
+      if (overflow.cls != Class::kAgreesExactly) overflow_quad = x;
+    };
+    if (flip_test(j.rounding) >= 0) {
+      try_quad(j.flip_quad, flip_test(j.rounding));
+    } else {
+      try_quad(tr.index, -1);
+      if (overflow.cls == Class::kAgreesExactly) overflow = hit_nonfinite(tr), overflow_quad = tr.index;
+      try_quad(a.index, -1);
+    }
+    if (overflow.cls != Class::kAgreesExactly) {
+      j.rounding = overflow.cls;
+      j.flip_quad = overflow_quad;
+    }
+  }
+
   if (!j.backend_matches_model) j.cls = Class::kBackendMismatch;
   else if (j.geometry != Class::kAgreesExactly) j.cls = j.geometry;
   else j.cls = j.rounding;
@@ -354,7 +481,17 @@ Judgement judge(const vectors::Vector& v, const vectors::Result& res, const Opti
                        : "the backend's words differ from the core model under profile " +
                              core::profile_name(opt.profile);
   }
-  if (j.geometry != Class::kAgreesExactly && j.geometry != Class::kUnexplained) {
+  if (j.geometry == Class::kGeomUnnormalisedNormal) {
+    if (!s.empty()) s += "; ";
+    s += fmt("kernel algorithm vs geometry (%s) at quadric %d: the exact-arithmetic kernel's normal has length "
+             "error %.6g (tolerance %.6g); %s",
+             class_name(j.geometry), j.geometry_quad, length_error(a.words), kNormalLengthTolerance,
+             tr.index == a.index ? norm2_cause(tr, opt.profile).c_str()
+             : std::isfinite(length_error(a.words))
+                 ? "the kernel's hit is another quadric's"
+                 : "the exact |n|^2 overflowed the float range (its normal words are not finite); the kernel's hit "
+                   "is another quadric's");
+  } else if (j.geometry != Class::kAgreesExactly && j.geometry != Class::kUnexplained) {
     const QuadInfo& q = at(j.geometry_quad);
     if (!s.empty()) s += "; ";
     s += fmt("kernel algorithm vs geometry (%s) at quadric %d: kernel takes %s, truth %s (A ~ %.6g); "
@@ -371,17 +508,21 @@ Judgement judge(const vectors::Vector& v, const vectors::Result& res, const Opti
                "/%" PRIu64 "/%" PRIu64 " ulp (max %.2f bits), normal angle %.3g rad",
                j.vs_exact.words[0].ulps, j.vs_exact.words[1].ulps, j.vs_exact.words[2].ulps,
                j.vs_exact.words[3].ulps, j.vs_exact.max_bits, j.vs_exact.normal_angle);
+    } else if (is_overflow(j.rounding)) {
+      s += fmt("float overflow/invalid from finite inputs (%s) at quadric %d: %s; float branch %s, exact %s; "
+               "kernel index %d, exact %d",
+               class_name(j.rounding), j.flip_quad, overflow.what.c_str(),
+               core::branch_name(at(j.flip_quad).kernel_branch), core::branch_name(at(j.flip_quad).exact_branch),
+               static_cast<int>(tr.index), static_cast<int>(a.index));
     } else if (j.flip_quad >= 0) {
       const QuadInfo& q = at(j.flip_quad);
       const core::QuadTrace& t = tr.quads[static_cast<std::size_t>(j.flip_quad)];
       s += fmt("decision flipped by rounding (%s) at quadric %d: float branch %s, exact %s; float A=%a B=%a "
-               "C=%a disc=%a t0=%a t1=%a; exact A~%.9g disc~%.9g (+-%.2g)%s",
+               "C=%a disc=%a t0=%a t1=%a; exact A~%.9g disc~%.9g (+-%.2g)",
                class_name(j.rounding), j.flip_quad, core::branch_name(q.kernel_branch),
                core::branch_name(q.exact_branch), static_cast<double>(t.A), static_cast<double>(t.B),
                static_cast<double>(t.C), static_cast<double>(t.disc), static_cast<double>(t.t0),
-               static_cast<double>(t.t1), q.A, q.disc, q.disc_err,
-               std::isfinite(t.A) && std::isfinite(t.disc) && std::isfinite(t.t_final) ? ""
-                                                                                          : " (float overflow/NaN)");
+               static_cast<double>(t.t1), q.A, q.disc, q.disc_err);
     } else {
       s += "UNEXPLAINED";
     }

@@ -75,7 +75,9 @@ TEST(JudgeLibrary, SummaryIsTheTallyOfTheJudgements) {
   EXPECT_GT(sum.counters.quads_fast, 0u);
   // The example of a class is its first vector.
   for (std::size_t k = 0; k < qo::kClassCount; ++k)
-    if (sum.cls[k].count) EXPECT_EQ(sum.cls[k].example, s.vectors[sum.cls[k].example_pos].id);
+    if (sum.cls[k].count) {
+      EXPECT_EQ(sum.cls[k].example, s.vectors[sum.cls[k].example_pos].id);
+    }
 }
 
 TEST(JudgeLibrary, ThreadsBatchesAndMergesGiveTheSameSummary) {

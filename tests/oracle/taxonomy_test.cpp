@@ -287,5 +287,71 @@ TEST(Taxonomy, SubnormalCoefficients) {
   EXPECT_EQ(j.geometric.words[4], -1.0F);
 }
 
+
+// x^2 - 2e19 x + 2e20 along +x from the origin: A = 1, B = -2e19, C = 2e20,
+// all finite. B*B = 4e38 > FLT_MAX: disc = inf, ds = inf, t0 = -inf,
+// t1 = +inf, so the kernel takes the far root +inf, which the scan drops: a
+// miss. Exactly, disc > 0 and the smaller root is about 2e20 / 2e19 = 10 > eps:
+// the near root, a hit at t ~ 10 (and (b) agrees). Before the overflow
+// classes this was flip_eps_t0 with "(float overflow/NaN)" in the text.
+TEST(Taxonomy, OverflowDisc) {
+  const vectors::Coeffs q{1, 0, 0, -1e19F, 0, 0, 0, 0, 0, 2e20F};
+  const Judgement j = run(make({q}, core::Ray{{0, 0, 0}, {1, 0, 0}}));
+  EXPECT_EQ(j.cls, Class::kOverflowDisc) << j.explanation;
+  EXPECT_EQ(j.rounding, Class::kOverflowDisc);
+  EXPECT_EQ(j.geometry, Class::kAgreesExactly);
+  EXPECT_EQ(j.flip_quad, 0);
+  EXPECT_EQ(j.kernel_index, -1);
+  EXPECT_EQ(j.exact_kernel.index, 0);
+  EXPECT_NEAR(j.exact_kernel.t, 10.0, 1e-3);
+  EXPECT_NE(j.explanation.find("disc = B*B - 4*A*C"), std::string::npos) << j.explanation;
+  EXPECT_NE(j.explanation.find("first non-finite: B*B"), std::string::npos) << j.explanation;
+  EXPECT_FALSE(j.bound_bug) << j.bound_bug_reason;
+}
+
+// The sphere (x-5)^2 + y^2 + z^2 = 1 times s = 2^-70, from the origin along
+// +x: A = s, B = -10 s, C = 24 s, disc = 4 s^2 = 2^-138 (subnormal, exact),
+// ds = 2 s, t0 = 4, t1 = 6: a hit at (4, 0, 0), every value exact. There the
+// gradient is (-s, 0, 0) and |n|^2 = s^2 = 2^-140, a subnormal, for the kernel
+// and for (a): the fast inverse square root is far off there (docs/invsqrt.md:
+// down to -0.99926 relative), so the normal is not unit.
+TEST(Taxonomy, UnnormalisedNormalSubnormalNorm) {
+  const float s = 0x1p-70F;
+  const vectors::Coeffs q{s, 0, 0, -5 * s, s, 0, 0, s, 0, 24 * s};
+  const Judgement j = run(make({q}, core::Ray{{0, 0, 0}, {1, 0, 0}}));
+  EXPECT_EQ(j.cls, Class::kGeomUnnormalisedNormal) << j.explanation;
+  EXPECT_EQ(j.geometry, Class::kGeomUnnormalisedNormal);
+  EXPECT_EQ(j.rounding, Class::kAgreesExactly) << j.explanation;
+  EXPECT_EQ(j.exact_kernel.words[0], 4.0F);
+  EXPECT_LT(j.vs_geometric.normal_length_error, -kNormalLengthTolerance);
+  EXPECT_NE(j.explanation.find("kernel |n|^2 = 0x1p-140: subnormal"), std::string::npos) << j.explanation;
+}
+
+// The same sphere times s = 2^-80: disc = 4 s^2 = 2^-158 rounds to 0 in float,
+// so the kernel sees a double root t = 10 s / 2 s = 5 and its gradient there
+// is 5 s - 5 s = 0: |n|^2 = 0. (a) hits at t = 4 with gradient -s, whose
+// square 2^-160 rounds to float 0 too: its normal is -s * invsqrt(0) =
+// -2^-80 * 1.98e19, about -1.6e-5 long. Geometry first: the class is the
+// unnormalised normal, the rounding part the double-root rounding.
+TEST(Taxonomy, UnnormalisedNormalZeroNorm) {
+  const float s = 0x1p-80F;
+  const vectors::Coeffs q{s, 0, 0, -5 * s, s, 0, 0, s, 0, 24 * s};
+  const Judgement j = run(make({q}, core::Ray{{0, 0, 0}, {1, 0, 0}}));
+  EXPECT_EQ(j.cls, Class::kGeomUnnormalisedNormal) << j.explanation;
+  EXPECT_EQ(j.rounding, Class::kRoundingOnly) << j.explanation;
+  EXPECT_EQ(j.exact_kernel.words[0], 4.0F);
+  EXPECT_NEAR(std::fabs(j.exact_kernel.words[4]), 0x1p-80 * 1.98177537e19, 1e-9);
+  EXPECT_NE(j.explanation.find("kernel |n|^2 = 0x0p+0: zero"), std::string::npos) << j.explanation;
+}
+
+// The 20 x 20 sphere of AgreesExactly: its normal is 0.17% short, inside the
+// tolerance derived from the inverse square root's accurate range.
+TEST(Taxonomy, UnitSphereNormalIsWithinTheTolerance) {
+  const Judgement j = run(make({kSphere}, kAlongX));
+  EXPECT_LT(std::fabs(j.vs_geometric.normal_length_error), kNormalLengthTolerance);
+  EXPECT_GT(std::fabs(j.vs_geometric.normal_length_error), kNormalLengthTolerance / 2);  // not a loose bound
+  EXPECT_EQ(j.geometry, Class::kAgreesExactly);
+}
+
 }  // namespace
 }  // namespace quadcheck::oracle

@@ -15,8 +15,8 @@
 //  sub       kIeee (default): gradual underflow, as C simulation on x86.
 //            kFlushToZero: subnormal operands and results of every float
 //              operation are zero with their sign, as the Xilinx Floating-Point
-//              Operator cores (PG109 as cited in platform-facts; clash-cores
-//              Xilinx/Floating model).
+//              Operator cores (AMD PG109, Floating-Point Operator product
+//              guide; clash-cores Xilinx/Floating model).
 //  nan       kX86 (default): a NaN result is the first NaN operand in C source
 //              order, quieted; an invalid operation gives 0xFFC00000.
 //              (Operand order after compiler commutation is UNCONFIRMED.)

@@ -81,6 +81,16 @@ enum class Class : std::uint8_t {
   kFlipEpsT0,       // ... t0 > eps
   kFlipNearest,     // ... which candidate is nearest (t comparisons of the scan)
   kFlipCap,         // ... a candidate against the initial bound 1000000.125
+  // kernel result vs reference (a): an inf or NaN the kernel's floats make
+  // from finite inputs, first in (the explanation names the operation):
+  kOverflowA,         // A, the quadratic coefficient
+  kOverflowB,         // B
+  kOverflowC,         // C
+  kOverflowDisc,      // disc = B*B - 4*A*C
+  kOverflowRoot,      // a root t0 or t1 (the division by 2*A)
+  kOverflowHitPoint,  // the hit point o + t*d
+  kOverflowGradient,  // the gradient at the hit
+  kOverflowNorm2,     // |n|^2 = n_x^2 + n_y^2 + n_z^2
   // reference (a) vs reference (b): the kernel's algorithm differs from geometry
   kGeomLinearSkipped,          // A == 0: the kernel skips a linear hit t = -C/B
   kGeomNegativeAFarRoot,       // A < 0: t0 is the larger root; the far root is taken
@@ -88,6 +98,7 @@ enum class Class : std::uint8_t {
   kGeomEpsBoundary,            // a root exactly at eps accepted (truth needs t > eps)
   kGeomBeyondCap,              // nearest hit at t >= 1000000.125 dropped by the scan
   kGeomNormalReversed,         // same hit; the 8-byte read flips the normal (lp64, odd word)
+  kGeomUnnormalisedNormal,     // same hit; (a)'s normal is not unit: | |n| - 1 | > kNormalLengthTolerance
   // outside the defined domain (no reference defined)
   kDomainCountNegative,
   kDomainCountAbove50,
@@ -231,6 +242,18 @@ struct Judgement {
 inline constexpr const char* kOracleBackend = "oracle";
 Judgement judge(const vectors::Vector& v, const vectors::Result& kernel_result,
                 const Options& opt = {});
+
+// A normal the kernel's algorithm normalises has | |n| - 1 | <= this. The fast
+// inverse square root's relative error on every positive normal input lies in
+// [-1.7523387e-3, +1.634632e-7] under IEEE subnormals (`quadcheck invsqrt`,
+// docs/invsqrt.md); the float rounding of |n|^2 and of the three products
+// adds below 2^-21; 2^-9 = 1.953e-3 is the next power of two above their sum.
+// Beyond it the input |n|^2 was outside that accurate range: zero, subnormal,
+// in the lowest binade under flush-to-zero, overflowed or infinite.
+inline constexpr double kNormalLengthTolerance = 0x1p-9;
+
+// The overflow/invalid classes (kOverflowA .. kOverflowNorm2).
+bool is_overflow(Class c);
 
 // The classes of a decision flipped by rounding (kFlipAZero .. kFlipCap).
 bool is_flip(Class c);
