@@ -31,6 +31,7 @@ void register_all(CLI::App& app) {
   register_campaign(app);
   register_invsqrt(app);
   register_bounds(app);
+  register_merge(app);
 }
 
 }  // namespace quadcheck::cli

@@ -28,5 +28,6 @@ void register_judge(CLI::App& app);
 void register_campaign(CLI::App& app);
 void register_invsqrt(CLI::App& app);
 void register_bounds(CLI::App& app);
+void register_merge(CLI::App& app);
 
 }  // namespace quadcheck::cli

@@ -63,12 +63,25 @@ bool trace_finite(const core::Trace& tr) {
   return fin(tr.norm2);
 }
 
-QC_PROP(Taxonomy, UnnormalisedNormalExactlyWhenTheExactNormalIsNotUnit, 10000, ()) {
-  const qv::Vector v = *gen_scaled_vector();
-  const core::Profile& p = gen_profile_pick(*rc::gen::inRange<std::size_t>(0, 5));
+// One vector, a preset profile, and the judgement of the model's words.
+struct Drawn {
+  qv::Vector v;
+  core::Profile p;
+  qo::Judgement j;
+};
+Drawn draw() {
+  Drawn d;
+  d.v = *gen_scaled_vector();
+  d.p = gen_profile_pick(*rc::gen::inRange<std::size_t>(0, 5));
   qo::Options o;
-  o.profile = p;
-  const qo::Judgement j = qo::judge(v, qv::core_result(v.id, core::evaluate(v.input(), p)), o);
+  o.profile = d.p;
+  d.j = qo::judge(d.v, qv::core_result(d.v.id, core::evaluate(d.v.input(), d.p)), o);
+  return d;
+}
+
+QC_PROP(Taxonomy, UnnormalisedNormalExactlyWhenTheExactNormalIsNotUnit, 10000, ()) {
+  const Drawn d = draw();
+  const qo::Judgement& j = d.j;
   const qo::Reference& a = j.exact_kernel;
   const qo::Reference& b = j.geometric;
   RC_PRE(j.domain == qo::Domain::kOk);
@@ -89,11 +102,10 @@ QC_PROP(Taxonomy, UnnormalisedNormalExactlyWhenTheExactNormalIsNotUnit, 10000, (
 }
 
 QC_PROP(Taxonomy, OverflowExactlyWhenTheKernelMadeAnInfOrNaN, 10000, ()) {
-  const qv::Vector v = *gen_scaled_vector();
-  const core::Profile& p = gen_profile_pick(*rc::gen::inRange<std::size_t>(0, 5));
-  qo::Options o;
-  o.profile = p;
-  const qo::Judgement j = qo::judge(v, qv::core_result(v.id, core::evaluate(v.input(), p)), o);
+  const Drawn d = draw();
+  const qv::Vector& v = d.v;
+  const core::Profile& p = d.p;
+  const qo::Judgement& j = d.j;
   RC_PRE(j.domain == qo::Domain::kOk);  // finite inputs
   core::Trace tr;
   core::evaluate(v.input(), p, &tr);

@@ -655,6 +655,46 @@ TEST(Judge, ResultFormatGeometricRoundTrips) {
                qv::InputError);
 }
 
+// Sharding: three `judge --shard K/3` runs merged by `quadcheck merge` give the
+// summary of the unsharded run (every field but the file names).
+TEST(Judge, ShardsMergeToTheUnshardedSummary) {
+  TempDir dir;
+  const std::string v = dir.file("v.jsonl"), r = dir.file("r.jsonl");
+  ASSERT_EQ(run_qc(dir, "gen --out '" + v + "'").status, 0);
+  ASSERT_EQ(run_qc(dir, "eval -i '" + v + "' -o '" + r + "' --backend core").status, 0);
+  const std::string judge = "judge -i '" + v + "' -r '" + r + "' -o '";
+  ASSERT_EQ(run_qc(dir, judge + dir.file("all.jsonl") + "'").status, 0);
+  std::string shards;
+  for (int k = 1; k <= 3; ++k) {
+    const std::string j = dir.file("s" + std::to_string(k) + ".jsonl");
+    const Proc p = run_qc(dir, judge + j + "' --shard " + std::to_string(k) + "/3");
+    ASSERT_EQ(p.status, 0) << p.err;
+    shards += " '" + qj_summary(j) + "'";
+  }
+  const Proc m = run_qc(dir, "merge" + shards + " --out '" + dir.file("merged.json") + "'");
+  ASSERT_EQ(m.status, 0) << m.err;
+  auto load = [&](const std::string& path) {
+    auto j = nlohmann::json::parse(read_file(path));
+    for (const char* k : {"vectors_file", "results_file", "judgements_file"}) j.erase(k);
+    return j;
+  };
+  const auto all = load(qj_summary(dir.file("all.jsonl"))), merged = load(dir.file("merged.json"));
+  EXPECT_GT(all.at("vectors").get<int>(), 1000);
+  EXPECT_GT(all.at("classes").size(), 5u);
+  EXPECT_EQ(merged, all) << merged.dump(1);
+  // A shard holds about a third.
+  const auto s1 = load(qj_summary(dir.file("s1.jsonl")));
+  EXPECT_NEAR(s1.at("vectors").get<double>(), all.at("vectors").get<double>() / 3, 1.0);
+  // Bad shards and mixed jobs are bad input.
+  EXPECT_EQ(run_qc(dir, judge + dir.file("x.jsonl") + "' --shard 4/3").status, 2);
+  EXPECT_EQ(run_qc(dir, judge + dir.file("x.jsonl") + "' --shard 0/3").status, 2);
+  ASSERT_EQ(run_qc(dir, judge + dir.file("f.jsonl") + "' --profile hw-ftz --shard 1/3").status, 0);
+  const Proc bad = run_qc(dir, "merge" + shards + " '" + qj_summary(dir.file("f.jsonl")) + "' --out '" +
+                                   dir.file("bad.json") + "'");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("only runs of one job merge"), std::string::npos) << bad.err;
+}
+
 TEST(Judge, BadInputExitsTwoWithFileLineAndNoOutput) {
   TempDir dir;
   const std::string v = dir.file("v.jsonl"), r = dir.file("r.jsonl"), j = dir.file("j.jsonl");
