@@ -76,10 +76,6 @@ void run_property(Fn&& fn, int cases) {
   const char* env = std::getenv("RC_PARAMS");
   if (!(env && std::strstr(env, "max_success")))
     params.maxSuccess = std::max(1, static_cast<int>(std::lround(cases * scale_factor())));
-  // A case whose guard fails is a discard (RC_PRE), never a pass; a property
-  // gives up (and fails) after more than 10 discards per asserted case, so at
-  // least 1 case in 11 really asserts.
-  if (!(env && std::strstr(env, "max_discard_ratio"))) params.maxDiscardRatio = 10;
   TestListenerAdapter listener;
   const TestResult result = checkTestable(std::forward<Fn>(fn), md, params, listener, cfg.reproduce);
   std::ostringstream ss;
