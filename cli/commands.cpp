@@ -37,6 +37,7 @@ void register_all(CLI::App& app) {
   register_identify(app);
   register_solve(app);
   register_equiv(app);
+  register_merge(app);
 }
 
 }  // namespace quadcheck::cli

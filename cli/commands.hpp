@@ -34,5 +34,6 @@ void register_gate(CLI::App& app);
 void register_identify(CLI::App& app);
 void register_solve(CLI::App& app);
 void register_equiv(CLI::App& app);
+void register_merge(CLI::App& app);
 
 }  // namespace quadcheck::cli

@@ -1,10 +1,10 @@
 // fuzz/fuzz_mutator.hpp - the structure-aware mutator of the vector targets
 // (fuzz_kernel_diff, fuzz_oracle_judge) and the error-magnitude features.
 //
-// Mutation. An input is decoded with fuzz_input.hpp (a prefix the target
+// Mutation. An input is decoded with vectors/from_bytes.hpp (a prefix the target
 // reads first, e.g. oracle_judge's profile byte, then one vector), one move
 // is applied to the vector, and the result is encoded again in RAW mode
-// (fuzz_input.hpp: the words as bit patterns), so every mutant is a valid
+// (from_bytes.hpp: the words as bit patterns), so every mutant is a valid
 // input that decodes to exactly the mutated vector. Moves:
 //   * one float word (ray, coefficient or out_init): a few ulps up or down,
 //     the sign flipped, the exponent moved, or a special value (kSpecials);
@@ -36,11 +36,17 @@
 #include <random>
 #include <vector>
 
-#include "fuzz_input.hpp"
+#include "quadcheck/core/float_bits.hpp"
+#include "quadcheck/vectors/from_bytes.hpp"
 
 extern "C" std::size_t LLVMFuzzerMutate(std::uint8_t* data, std::size_t size, std::size_t max_size);
 
 namespace quadcheck::fuzz {
+
+using vectors::bytes::Bytes;
+using vectors::bytes::build_vector;
+using vectors::bytes::pow2;
+using vectors::bytes::special;
 
 // The encoding of `v` in RAW mode after `prefix`; quadrics beyond what fits
 // in max_size are dropped. Returns the size written (0 if not even the ray fits).
@@ -117,11 +123,11 @@ class Mutator {
     switch (pick(5)) {
       case 0: {
         const int k = static_cast<int>(pick(8)) + 1;
-        return ulps_away(x, pick(2) ? k : -k);
+        return core::step_ulps(x, pick(2) ? k : -k);
       }
       case 1: {
         const int k = 1 << pick(20);
-        return ulps_away(x, pick(2) ? k : -k);
+        return core::step_ulps(x, pick(2) ? k : -k);
       }
       case 2: return core::from_bits(core::bits(x) ^ core::kSignBit);
       case 3: {  // the exponent field moved by a small step (wraps into specials and subnormals)
@@ -206,7 +212,7 @@ std::size_t custom_mutate(std::uint8_t* data, std::size_t size, std::size_t max_
                           std::size_t max_quads, ReadPrefix read_prefix) {
   Mutator m(seed, max_quads);
   const std::size_t plen = prefix_length(data, size, read_prefix);
-  // A STRUCTURED input (fuzz_input.hpp) is mostly mutated as bytes, which
+  // A STRUCTURED input (vectors/from_bytes.hpp) is mostly mutated as bytes, which
   // keeps its recipes (the raw re-encoding would lose them); a RAW one now and then.
   const bool structured = plen < size && (data[plen] & 1u) != 0;
   if (m.pick(structured ? 3 : 10) < (structured ? 2u : 1u)) return LLVMFuzzerMutate(data, size, max_size);
@@ -272,17 +278,6 @@ inline bool mutator_off() {
   }
 
 // ---- Error-magnitude features ------------------------------------------------
-
-// |ordinal(x) - ordinal(y)| on the line of encodings (-0 and +0 one apart).
-inline std::uint64_t ulp_distance(float x, float y) {
-  auto ord = [](float f) {
-    const std::uint32_t u = core::bits(f);
-    const std::int64_t mag = u & ~core::kSignBit;
-    return (u & core::kSignBit) ? -mag - 1 : mag;
-  };
-  const std::int64_t d = ord(x) - ord(y);
-  return static_cast<std::uint64_t>(d < 0 ? -d : d);
-}
 
 // Bucket 0..33 of a non-negative count: its bit length (0 for 0), 33 for NaN/huge.
 inline std::size_t bit_bucket(double x) {
