@@ -19,7 +19,6 @@ using core::NanMode;
 using core::Subnormals;
 
 constexpr iv::ProfileId kInt32Ieee{iv::Read::kInt32, Subnormals::kIeee};
-constexpr iv::ProfileId kEvenIeee{iv::Read::kLp64Even, Subnormals::kIeee};
 constexpr iv::ProfileId kOddIeee{iv::Read::kLp64Odd, Subnormals::kIeee};
 
 std::uint32_t run(iv::ProfileId p, std::uint32_t x, NanMode nan = NanMode::kX86) {

@@ -200,7 +200,12 @@ struct SweepResult {
   unsigned threads = 0;
   double seconds = 0;
   // [read][sub]: sub index 0 = ieee, 1 = ftz.
-  std::array<std::array<ProfileResult, 2>, kReads> profiles{};
+  // No `{}` here: every member of ProfileResult has its own initializer, and
+  // clang 14 (with libstdc++ 12, C++20) segfaults in its front end on the
+  // value-initialisation of a nested array of a type holding a std::string
+  // (Extreme::rel_err_exact): `std::string a[1][1]{};` alone crashes it
+  // (docs/builds.md, "The clang 14 crash").
+  std::array<std::array<ProfileResult, 2>, kReads> profiles;
   bool odd_evaluated = false;               // SweepOptions::evaluate_odd
   std::array<NegationCheck, 2> negation{};  // per sub; a tautology unless odd_evaluated
   std::uint64_t int32_identity_mismatches = 0;
