@@ -185,10 +185,10 @@ std::string ext_cell(const iv::Extreme& e) {
 }
 
 void print_table(const iv::SweepResult& r) {
-  std::printf("calcInvSqRoot on %" PRIu64 " inputs [%s, %s), %u threads, %.1f s\n", r.inputs,
+  std::printf("calcInvSqRoot on %" PRIu64 " inputs [%s, %s), %u threads, row passes: %s, %.1f s\n", r.inputs,
               hex32(static_cast<std::uint32_t>(r.begin)).c_str(),
               r.end == 0x1'0000'0000ull ? "0x100000000" : hex32(static_cast<std::uint32_t>(r.end)).c_str(),
-              r.threads, r.seconds);
+              r.threads, r.simd.c_str(), r.seconds);
   std::printf("\nRelative error y*sqrt(x)-1 over positive normal inputs (exact recheck):\n");
   std::printf("%-30s %-44s %-44s %s\n", "profile", "max", "min", "x4 scale invariance");
   for (const auto& per_read : r.profiles)
@@ -279,6 +279,8 @@ void register_invsqrt(CLI::App& app) {
     unsigned threads = 0;
     std::string begin = "0", end = "0x100000000";
     bool full = false;
+    bool scalar = false;
+    std::string simd_target;
   };
   auto opts = std::make_shared<Opts>();
   cmd->add_option("--out", opts->out, "Write the JSON result to FILE")->type_name("FILE.json");
@@ -291,6 +293,13 @@ void register_invsqrt(CLI::App& app) {
                 "Run the model for the lp64-odd profiles on every input too, and check on each that "
                 "it is the negation of lp64-even (by default that proven identity gives the odd "
                 "results where the even one is not a NaN; about 1.4x the time)");
+  cmd->add_flag("--scalar", opts->scalar,
+                "Run the row passes as scalar loops instead of the SIMD kernels (the same output; "
+                "for checking that, docs/invsqrt.md)");
+  cmd->add_option("--simd-target", opts->simd_target,
+                  "Highway target of the SIMD kernels (default: the best this CPU runs), e.g. AVX3, "
+                  "AVX2, SSE4, EMU128; not recorded in the JSON, which does not depend on it")
+      ->excludes("--scalar");
   cmd->callback([opts, &app]() {
     (void)app;
     run_job("invsqrt", [opts]() {
@@ -300,6 +309,8 @@ void register_invsqrt(CLI::App& app) {
       if (so.begin >= so.end) throw std::runtime_error("quadcheck invsqrt: empty range (--begin >= --end)");
       so.threads = opts->threads;
       so.evaluate_odd = opts->full;
+      so.simd = !opts->scalar;
+      so.simd_target = opts->simd_target;
       const bool show = isatty(fileno(stderr)) != 0 && so.end - so.begin >= (1ull << 28);
       if (show)
         so.progress = [](std::uint64_t done, std::uint64_t total) {

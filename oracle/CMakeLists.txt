@@ -16,11 +16,13 @@ target_link_libraries(quadcheck_oracle PUBLIC quadcheck::core quadcheck::vectors
 
 # quadcheck::oracle_invsqrt - the exhaustive inverse-sqrt check
 # (invsqrt_check.hpp), a library of its own: only `quadcheck invsqrt` and its
-# tests need it, and clang 14 crashes in its front end on this file (a
-# segmentation fault parsing `SweepResult res;`), which would otherwise keep
-# every clang build (the fuzz and clang presets) from linking the oracle.
+# tests need it and its Highway SIMD kernels (hwy, runtime dispatch). The
+# file includes itself once per SIMD target (Highway's foreach_target.h), by
+# the path "src/invsqrt_check.cpp" from this directory.
+find_package(hwy 1.0 CONFIG REQUIRED)
 add_library(quadcheck_oracle_invsqrt STATIC ${CMAKE_CURRENT_SOURCE_DIR}/src/invsqrt_check.cpp)
 add_library(quadcheck::oracle_invsqrt ALIAS quadcheck_oracle_invsqrt)
+target_include_directories(quadcheck_oracle_invsqrt PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(quadcheck_oracle_invsqrt SYSTEM PRIVATE ${QUADCHECK_MPFR_INCLUDE})
 target_link_libraries(quadcheck_oracle_invsqrt PUBLIC quadcheck_oracle
-                      PRIVATE Boost::headers ${QUADCHECK_MPFR_LIB} ${QUADCHECK_GMP_LIB} quadcheck_warnings)
+                      PRIVATE hwy::hwy Boost::headers ${QUADCHECK_MPFR_LIB} ${QUADCHECK_GMP_LIB} quadcheck_warnings)

@@ -1,13 +1,22 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds quadcheck and runs every test.
-#   bash scripts/test.sh            # release build, every ctest label but nightly
+#   bash scripts/test.sh            # release, clang, matrix and tsan builds; every ctest label but nightly
 # QUADCHECK_SCALE=100 raises the case counts of property and fuzz-replay tests.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 jobs=$(nproc)
-cmake --preset release >/dev/null
+# The release build (g++) is the matrix reference (label matrix, docs/builds.md).
+cmake --preset release -DQUADCHECK_MATRIX_REFERENCE=ON >/dev/null
 cmake --build --preset release -j "$jobs"
+# clang 14, the whole tree (a matrix point too), and the compiler/flags matrix:
+# the `quadcheck` command alone in each extra configuration.
+cmake --preset clang >/dev/null
+cmake --build --preset clang -j "$jobs"
+QUADCHECK_MATRIX_JOBS="$jobs" bash scripts/matrix.sh build
+# ThreadSanitizer: the threaded jobs (label tsan).
+cmake --preset tsan >/dev/null
+cmake --build --preset tsan -j "$jobs"
 # Sanitizer build of the parts that read files and the core: bad input must
 # never crash, and the core has no undefined behaviour of its own.
 cmake --preset asan-ubsan >/dev/null
@@ -25,6 +34,10 @@ if [ "$fuzz_status" -ne 0 ]; then status=1; fi
 # `ctest --preset release -L nightly`); every other label runs here.
 echo "== ctest: release (every label but nightly) =="
 ctest --preset release -j "$jobs" -LE nightly || status=1
+echo "== ctest: clang (the same tests as release) =="
+ctest --preset clang -j "$jobs" -LE nightly || status=1
+echo "== ctest: tsan (label tsan) =="
+ctest --preset tsan -j "$jobs" || status=1
 echo "== ctest: asan-ubsan (label unit) =="
 ctest --preset asan-ubsan -j "$jobs" -L unit || status=1
 exit $status

@@ -43,7 +43,243 @@
 #include "quadcheck/core/float_bits.hpp"
 #include "quadcheck/core/invsqrt.hpp"
 
+// ------------------------------------------------------------ SIMD kernels --
+// The row passes of the sweep, written once with Highway and compiled for
+// every x86 target it has (AVX-512, AVX2, SSE4, and EMU128, its portable
+// fallback); HWY_DYNAMIC_DISPATCH picks the best one the CPU runs. Every
+// kernel computes exactly what its scalar definition says (noted at each):
+// IEEE mul and sub round the same in every lane, -ffp-contract=off keeps them
+// separate, and the lanes whose result is a NaN are recomputed by the scalar
+// model (core::Arith decides NaN encodings). The sweep's output is the same
+// on every target (tests/invsqrt: InvSqrtSimd).
+// This file includes itself once per target (Highway's foreach_target.h);
+// everything outside HWY_NAMESPACE is compiled once (HWY_ONCE).
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "src/invsqrt_check.cpp"
+#include <hwy/foreach_target.h>  // must come before highway.h
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
+namespace quadcheck::oracle::invsqrt::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+using hn::ScalableTag;
+using U32 = ScalableTag<std::uint32_t>;
+using F32 = ScalableTag<float>;
+using F64 = ScalableTag<double>;
+constexpr std::size_t kMaxU32Lanes = HWY_MAX_BYTES / sizeof(std::uint32_t);
+
+// ys_ieee[i] / ys_ftz[i] = bits(core::inv_sqrt<Arith<ieee|ftz, x86>>(x, lp64, 0))
+// for x = from_bits(u0 + i), i < n, wherever that is not a NaN; where it is,
+// the lane holds some NaN and the function returns true (the caller then
+// recomputes the NaN lanes with the scalar model). Lanes past n are computed
+// on the inputs that follow and not stored.
+bool EvalEven(std::uint32_t u0, std::uint32_t n, std::uint32_t* HWY_RESTRICT ys_ieee,
+              std::uint32_t* HWY_RESTRICT ys_ftz) {
+  const F32 df;
+  const U32 du;
+  const std::uint32_t L = static_cast<std::uint32_t>(hn::Lanes(df));
+  const auto magic = hn::Set(du, core::kInvSqrtMagic);
+  const auto half = hn::Set(df, 0.5F), three_halves = hn::Set(df, 1.5F);
+  const auto fmin = hn::Set(df, std::numeric_limits<float>::min());
+  const auto sign = hn::BitCast(df, hn::Set(du, core::kSignBit));
+  const auto iota = hn::Iota(du, 0);
+  auto nan_any = hn::Zero(du);
+  HWY_ALIGN std::uint32_t ti[kMaxU32Lanes], tf[kMaxU32Lanes];
+  for (std::uint32_t i = 0; i < n; i += L) {
+    const auto u = hn::Add(hn::Set(du, u0 + i), iota);
+    const auto x = hn::BitCast(df, u);
+    const auto y0 = hn::BitCast(df, hn::Sub(magic, hn::ShiftRight<1>(u)));
+    // ieee: y0 * (1.5 - ((x * 0.5) * y0) * y0), each operation rounded once.
+    const auto yi = hn::Mul(y0, hn::Sub(three_halves, hn::Mul(hn::Mul(hn::Mul(x, half), y0), y0)));
+    // ftz: the load of x and every result flushed (core::ArithPolicy::flush:
+    // |v| < FLT_MIN becomes a zero of v's sign; NaN and zero pass unchanged).
+    auto fl = [&](decltype(half) v) HWY_ATTR {
+      return hn::IfThenElse(hn::Lt(hn::Abs(v), fmin), hn::And(v, sign), v);
+    };
+    const auto hf = fl(hn::Mul(fl(x), half));
+    const auto t2 = fl(hn::Mul(fl(hn::Mul(hf, y0)), y0));
+    const auto yf = fl(hn::Mul(y0, fl(hn::Sub(three_halves, t2))));
+    const auto bi = hn::BitCast(du, yi), bf = hn::BitCast(du, yf);
+    nan_any = hn::Or(nan_any, hn::VecFromMask(du, hn::RebindMask(du, hn::Or(hn::IsNaN(yi), hn::IsNaN(yf)))));
+    if (i + L <= n) {
+      hn::StoreU(bi, du, ys_ieee + i);
+      hn::StoreU(bf, du, ys_ftz + i);
+    } else {
+      hn::Store(bi, du, ti);
+      hn::Store(bf, du, tf);
+      for (std::uint32_t j = 0; i + j < n; ++j) {
+        ys_ieee[i + j] = ti[j];
+        ys_ftz[i + j] = tf[j];
+      }
+    }
+  }
+  return !hn::AllFalse(du, hn::Ne(nan_any, hn::Zero(du)));
+}
+
+// od[i] = ev[i] ^ sign bit for i < n; true when some ev[i] is a NaN encoding.
+bool NegateRow(const std::uint32_t* HWY_RESTRICT ev, std::uint32_t* HWY_RESTRICT od, std::uint32_t n) {
+  const U32 du;
+  const std::uint32_t L = static_cast<std::uint32_t>(hn::Lanes(du));
+  const auto sign = hn::Set(du, core::kSignBit), abs_mask = hn::Set(du, ~core::kSignBit);
+  const auto exp = hn::Set(du, core::kExpMask);
+  auto nan = hn::Zero(du);
+  std::uint32_t i = 0;
+  for (; i + L <= n; i += L) {
+    const auto v = hn::LoadU(du, ev + i);
+    hn::StoreU(hn::Xor(v, sign), du, od + i);
+    nan = hn::Or(nan, hn::VecFromMask(du, hn::Gt(hn::And(v, abs_mask), exp)));
+  }
+  bool any = !hn::AllFalse(du, hn::Ne(nan, hn::Zero(du)));
+  for (; i < n; ++i) {
+    od[i] = ev[i] ^ core::kSignBit;
+    any |= (ev[i] & ~core::kSignBit) > core::kExpMask;
+  }
+  return any;
+}
+
+// True when odd[i] == even[i] ^ sign bit and even[i] is not a NaN, for all i < n.
+bool IsNegatedRow(const std::uint32_t* HWY_RESTRICT even, const std::uint32_t* HWY_RESTRICT odd,
+                  std::uint32_t n) {
+  const U32 du;
+  const std::uint32_t L = static_cast<std::uint32_t>(hn::Lanes(du));
+  const auto sign = hn::Set(du, core::kSignBit), abs_mask = hn::Set(du, ~core::kSignBit);
+  const auto exp = hn::Set(du, core::kExpMask);
+  auto bad = hn::Zero(du);
+  std::uint32_t i = 0;
+  for (; i + L <= n; i += L) {
+    const auto e = hn::LoadU(du, even + i), o = hn::LoadU(du, odd + i);
+    bad = hn::Or(bad, hn::Xor(hn::Xor(e, o), sign));
+    bad = hn::Or(bad, hn::VecFromMask(du, hn::Gt(hn::And(e, abs_mask), exp)));
+  }
+  bool ok = hn::AllFalse(du, hn::Ne(bad, hn::Zero(du)));
+  for (; i < n; ++i)
+    ok &= ((even[i] ^ odd[i]) == core::kSignBit) && (even[i] & ~core::kSignBit) <= core::kExpMask;
+  return ok;
+}
+
+// Bit 0: some y[i] (i < n) has biased exponent 0 or 255; bit 1: the y[i] do
+// not all have the same sign bit.
+std::uint32_t RowShape(const std::uint32_t* HWY_RESTRICT y, std::uint32_t n) {
+  const U32 du;
+  const std::uint32_t L = static_cast<std::uint32_t>(hn::Lanes(du));
+  const auto emask = hn::Set(du, core::kExpMask), zero = hn::Zero(du);
+  auto bad = zero, vor = zero, vand = hn::Set(du, 0xFFFFFFFFu);
+  std::uint32_t i = 0;
+  for (; i + L <= n; i += L) {
+    const auto v = hn::LoadU(du, y + i);
+    const auto e = hn::And(v, emask);
+    bad = hn::Or(bad, hn::VecFromMask(du, hn::Or(hn::Eq(e, zero), hn::Eq(e, emask))));
+    vor = hn::Or(vor, v);
+    vand = hn::And(vand, v);
+  }
+  HWY_ALIGN std::uint32_t lo[kMaxU32Lanes], la[kMaxU32Lanes], lb[kMaxU32Lanes];
+  hn::Store(vor, du, lo);
+  hn::Store(vand, du, la);
+  hn::Store(bad, du, lb);
+  std::uint32_t all_or = 0, all_and = 0xFFFFFFFFu, any_bad = 0;
+  for (std::uint32_t j = 0; j < L; ++j) {
+    all_or |= lo[j];
+    all_and &= la[j];
+    any_bad |= lb[j];
+  }
+  for (; i < n; ++i) {
+    const std::uint32_t e = (y[i] >> 23) & 0xFFu;
+    any_bad |= static_cast<std::uint32_t>(e == 0) | static_cast<std::uint32_t>(e == 255);
+    all_or |= y[i];
+    all_and &= y[i];
+  }
+  return (any_bad ? 1u : 0u) | ((((all_or ^ all_and) & core::kSignBit) != 0 ? 1u : 0u) << 1);
+}
+
+// lo / hi = min / max of a[0, n), n >= 1.
+void MinMaxU32(const std::uint32_t* HWY_RESTRICT a, std::uint32_t n, std::uint32_t* lo, std::uint32_t* hi) {
+  const U32 du;
+  const std::uint32_t L = static_cast<std::uint32_t>(hn::Lanes(du));
+  std::uint32_t l = a[0], h = a[0], i = 0;
+  if (n >= L) {
+    auto vl = hn::LoadU(du, a), vh = vl;
+    for (i = L; i + L <= n; i += L) {
+      const auto v = hn::LoadU(du, a + i);
+      vl = hn::Min(vl, v);
+      vh = hn::Max(vh, v);
+    }
+    l = hn::GetLane(hn::MinOfLanes(du, vl));
+    h = hn::GetLane(hn::MaxOfLanes(du, vh));
+  }
+  for (; i < n; ++i) {
+    l = a[i] < l ? a[i] : l;
+    h = a[i] > h ? a[i] : h;
+  }
+  *lo = l;
+  *hi = h;
+}
+
+// r[i] = double(from_bits(y[i])) * sq[i] - 1 (two roundings in double) for
+// i < n, n >= 1, and rmin / rmax = their min / max. The y[i] and sq[i] are
+// finite, so no r[i] is a NaN.
+void RelErrRow(const std::uint32_t* HWY_RESTRICT y, const double* HWY_RESTRICT sq, double* HWY_RESTRICT r,
+               std::uint32_t n, double* rmin, double* rmax) {
+  const F64 dd;
+  const hn::Rebind<float, F64> dfh;
+  const hn::Rebind<std::uint32_t, F64> duh;
+  const std::uint32_t L = static_cast<std::uint32_t>(hn::Lanes(dd));
+  const auto one = hn::Set(dd, 1.0);
+  std::uint32_t i = 0;
+  double l = std::numeric_limits<double>::infinity(), h = -l;
+  if (n >= L) {
+    auto vl = hn::Set(dd, l), vh = hn::Set(dd, h);
+    for (; i + L <= n; i += L) {
+      const auto yd = hn::PromoteTo(dd, hn::BitCast(dfh, hn::LoadU(duh, y + i)));
+      const auto v = hn::Sub(hn::Mul(yd, hn::LoadU(dd, sq + i)), one);
+      hn::StoreU(v, dd, r + i);
+      vl = hn::Min(vl, v);
+      vh = hn::Max(vh, v);
+    }
+    l = hn::GetLane(hn::MinOfLanes(dd, vl));
+    h = hn::GetLane(hn::MaxOfLanes(dd, vh));
+  }
+  for (; i < n; ++i) {
+    r[i] = static_cast<double>(std::bit_cast<float>(y[i])) * sq[i] - 1.0;
+    l = r[i] < l ? r[i] : l;
+    h = r[i] > h ? r[i] : h;
+  }
+  *rmin = l;
+  *rmax = h;
+}
+
+// The number of i < n with y[i] != rf[i] - shift (modulo 2^32).
+std::uint32_t ScaleMismatches(const std::uint32_t* HWY_RESTRICT y, const std::uint32_t* HWY_RESTRICT rf,
+                              std::uint32_t shift, std::uint32_t n) {
+  const U32 du;
+  const std::uint32_t L = static_cast<std::uint32_t>(hn::Lanes(du));
+  const auto vs = hn::Set(du, shift);
+  std::uint32_t i = 0, count = 0;
+  for (; i + L <= n; i += L)
+    count += static_cast<std::uint32_t>(
+        hn::CountTrue(du, hn::Ne(hn::LoadU(du, y + i), hn::Sub(hn::LoadU(du, rf + i), vs))));
+  for (; i < n; ++i) count += static_cast<std::uint32_t>(y[i] != rf[i] - shift);
+  return count;
+}
+
+// The target these kernels were compiled for (what the dispatch chose).
+const char* KernelTarget() { return hwy::TargetName(HWY_TARGET); }
+
+}  // namespace quadcheck::oracle::invsqrt::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
 namespace quadcheck::oracle::invsqrt {
+
+HWY_EXPORT(EvalEven);
+HWY_EXPORT(NegateRow);
+HWY_EXPORT(IsNegatedRow);
+HWY_EXPORT(RowShape);
+HWY_EXPORT(MinMaxU32);
+HWY_EXPORT(RelErrRow);
+HWY_EXPORT(ScaleMismatches);
+HWY_EXPORT(KernelTarget);
+
 
 namespace mp = boost::multiprecision;
 using Big = mp::number<mp::cpp_bin_float<160, mp::digit_base_2>, mp::et_off>;
@@ -341,6 +577,7 @@ void min_max(const T* a, std::uint32_t i0, std::uint32_t n, T& lo, T& hi) {
 
 struct Worker {
   bool odd_by_negation = true;
+  bool simd = true;  // the Highway kernels (above) for the row passes; false: the scalar loops
   std::array<VariantAcc, 4> var;
   std::array<std::uint64_t, kInClasses> inputs{};
   std::array<NegationCheck, 2> neg{};
@@ -368,14 +605,26 @@ struct Worker {
   // The odd variant V from the even one, V - 1: the negation where the even
   // result is not a NaN (a theorem, see docs/invsqrt.md and the header), the
   // model itself where it is.
+  // Where the SIMD kernel left a NaN: the scalar model, which decides NaN encodings.
+  template <int V>
+  void fix_nan_lanes(std::uint32_t n) {
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (core::is_nan_bits(ys[V][i]))
+        ys[V][i] = core::bits(core::inv_sqrt<VarArith<V>>(xs[i], core::InvSqrtRead::kLp64, kTop<V>));
+  }
+
   template <int V>
   void odd_from_even(std::uint32_t n) {
     const std::uint32_t* ev = ys[V - 1].data();
     std::uint32_t* od = ys[V].data();
     std::uint32_t nan = 0;
-    for (std::uint32_t i = 0; i < n; ++i) {
-      od[i] = ev[i] ^ core::kSignBit;
-      nan |= static_cast<std::uint32_t>((ev[i] & ~core::kSignBit) > core::kExpMask);
+    if (simd) {
+      nan = HWY_DYNAMIC_DISPATCH(NegateRow)(ev, od, n) ? 1u : 0u;
+    } else {
+      for (std::uint32_t i = 0; i < n; ++i) {
+        od[i] = ev[i] ^ core::kSignBit;
+        nan |= static_cast<std::uint32_t>((ev[i] & ~core::kSignBit) > core::kExpMask);
+      }
     }
     if (nan)
       for (std::uint32_t i = 0; i < n; ++i)
@@ -443,7 +692,10 @@ struct Worker {
     cell.last_input = std::max(cell.last_input, u1);
     // Same sign: value order is encoding order (positive) or its reverse.
     std::uint32_t lo = 0, hi = 0;
-    min_max(y, i0, n, lo, hi);
+    if (simd)
+      HWY_DYNAMIC_DISPATCH(MinMaxU32)(y + i0, n - i0, &lo, &hi);
+    else
+      min_max(y, i0, n, lo, hi);
     const std::uint32_t kmin = out_key(negative ? hi : lo, false), kmax = out_key(negative ? lo : hi, false);
     // Look for the (smallest) input attaining an extreme only when it can win.
     if (kmin <= a.min_key[c][o]) {
@@ -466,9 +718,13 @@ struct Worker {
     }
     if (!pf) return;
     double* r = rs.data();
-    for (std::uint32_t i = i0; i < n; ++i) r[i] = static_cast<double>(std::bit_cast<float>(y[i])) * sq[i] - 1.0;
     double rmin = 0, rmax = 0;
-    min_max(r, i0, n, rmin, rmax);
+    if (simd) {
+      HWY_DYNAMIC_DISPATCH(RelErrRow)(y + i0, sq.data() + i0, r + i0, n - i0, &rmin, &rmax);
+    } else {
+      for (std::uint32_t i = i0; i < n; ++i) r[i] = static_cast<double>(std::bit_cast<float>(y[i])) * sq[i] - 1.0;
+      min_max(r, i0, n, rmin, rmax);
+    }
     ErrAcc& err = err_of(V, pos_normal);
     err.count += n - i0;
     if (err.mn.near(rmin))
@@ -501,11 +757,16 @@ struct Worker {
     }
     if (i0 >= n) return;
     std::uint32_t bad = 0, all_or = 0, all_and = 0xFFFFFFFFu;
-    for (std::uint32_t i = i0; i < n; ++i) {
-      const std::uint32_t e = (y[i] >> 23) & 0xFFu;
-      bad |= static_cast<std::uint32_t>(e == 0) | static_cast<std::uint32_t>(e == 255);
-      all_or |= y[i];
-      all_and &= y[i];
+    if (simd) {
+      bad = HWY_DYNAMIC_DISPATCH(RowShape)(y + i0, n - i0);  // bit 1: mixed signs
+      all_and = 0;
+    } else {
+      for (std::uint32_t i = i0; i < n; ++i) {
+        const std::uint32_t e = (y[i] >> 23) & 0xFFu;
+        bad |= static_cast<std::uint32_t>(e == 0) | static_cast<std::uint32_t>(e == 255);
+        all_or |= y[i];
+        all_and &= y[i];
+      }
     }
     if (!bad && ((all_or ^ all_and) & core::kSignBit) == 0) {
       fast_row<V>(base, m_lo, i0, n, pos_finite, pos_normal);
@@ -531,9 +792,13 @@ struct Worker {
   void negation_row(NegationCheck& ng, std::uint32_t base, std::uint32_t m_lo, std::uint32_t n,
                     const std::uint32_t* even, const std::uint32_t* odd) {
     std::uint32_t diff = 0, nan = 0;
-    for (std::uint32_t i = 0; i < n; ++i) {
-      diff |= (even[i] ^ odd[i]) ^ core::kSignBit;
-      nan |= static_cast<std::uint32_t>((even[i] & ~core::kSignBit) > core::kExpMask);
+    if (simd) {
+      diff = HWY_DYNAMIC_DISPATCH(IsNegatedRow)(even, odd, n) ? 0u : 1u;
+    } else {
+      for (std::uint32_t i = 0; i < n; ++i) {
+        diff |= (even[i] ^ odd[i]) ^ core::kSignBit;
+        nan |= static_cast<std::uint32_t>((even[i] & ~core::kSignBit) > core::kExpMask);
+      }
     }
     if (diff == 0 && nan == 0) {
       ng.negated += n;
@@ -587,8 +852,15 @@ struct Worker {
       }
       if (i < n) inputs[static_cast<int>(classify_input(base | (m_lo + i)))] += n - i;
     }
-    eval_row<0>(n);
-    eval_row<2>(n);
+    if (simd) {
+      if (HWY_DYNAMIC_DISPATCH(EvalEven)(base | m_lo, n, ys[0].data(), ys[2].data())) {
+        fix_nan_lanes<0>(n);
+        fix_nan_lanes<2>(n);
+      }
+    } else {
+      eval_row<0>(n);
+      eval_row<2>(n);
+    }
     if (odd_by_negation) {
       odd_from_even<1>(n);
       odd_from_even<3>(n);
@@ -620,7 +892,10 @@ struct Worker {
         const std::uint32_t* y = ys[v].data();
         const std::uint32_t* rf = ref[parity][v].data() + (m_lo - block_m0);
         std::uint32_t mism = 0;
-        for (std::uint32_t i = 0; i < n; ++i) mism += static_cast<std::uint32_t>(y[i] != rf[i] - shift);
+        if (simd)
+          mism = HWY_DYNAMIC_DISPATCH(ScaleMismatches)(y, rf, shift, n);
+        else
+          for (std::uint32_t i = 0; i < n; ++i) mism += static_cast<std::uint32_t>(y[i] != rf[i] - shift);
         Binade& b = var[v].binades[e];
         b.inputs += n;
         if (mism) {
@@ -636,8 +911,12 @@ struct Worker {
   }
 };
 
-Extreme finish_extreme(const ExtremeAcc& acc, bool is_max) {
+Extreme finish_extreme(ExtremeAcc acc, bool is_max) {
   Extreme out;
+  // Keep only the inputs near the final best: the threshold grows with the
+  // best, so every one of them was kept by whichever worker saw it, and the
+  // count (`candidates`) does not depend on the thread count or scheduling.
+  acc.prune();
   if (acc.cands.empty()) return out;
   // Exact comparison on y*sqrt(x) (see the comment at the top of the file).
   bool have = false;
@@ -691,9 +970,45 @@ void copy_classes(ProfileResult& p, const VariantAcc& v, const std::array<std::u
 
 }  // namespace
 
+std::vector<std::string> simd_targets() {
+  std::vector<std::string> names;
+  for (const std::int64_t t : hwy::SupportedAndGeneratedTargets()) names.emplace_back(hwy::TargetName(t));
+  return names;  // bit order is best first on x86 (HWY_AVX3 < HWY_AVX2 < ...)
+}
+
+namespace {
+
+// Restricts Highway's dispatch to one target while alive (none: no change).
+class TargetChoice {
+ public:
+  explicit TargetChoice(const std::string& name) {
+    if (name.empty()) return;
+    for (const std::int64_t t : hwy::SupportedAndGeneratedTargets())
+      if (name == hwy::TargetName(t)) {
+        hwy::SetSupportedTargetsForTest(t);
+        set_ = true;
+        return;
+      }
+    std::string known;
+    for (const std::string& n : simd_targets()) known += (known.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("invsqrt sweep: unknown SIMD target \"" + name + "\" (this CPU: " + known + ")");
+  }
+  ~TargetChoice() {
+    if (set_) hwy::SetSupportedTargetsForTest(0);
+  }
+  TargetChoice(const TargetChoice&) = delete;
+  TargetChoice& operator=(const TargetChoice&) = delete;
+
+ private:
+  bool set_ = false;
+};
+
+}  // namespace
+
 SweepResult sweep(const SweepOptions& opt) {
   if (opt.end > 0x1'0000'0000ull || opt.begin > opt.end)
     throw std::invalid_argument("invsqrt sweep: range must lie within [0, 2^32]");
+  const TargetChoice choice(opt.simd ? opt.simd_target : std::string());
   const auto t0 = std::chrono::steady_clock::now();
   unsigned nthreads = opt.threads ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
 
@@ -706,6 +1021,7 @@ SweepResult sweep(const SweepOptions& opt) {
   for (unsigned t = 0; t < nthreads; ++t) {
     workers.push_back(std::make_unique<Worker>());
     workers.back()->odd_by_negation = !opt.evaluate_odd;
+    workers.back()->simd = opt.simd;
   }
   std::exception_ptr failure;
   std::mutex failure_mu;
@@ -777,6 +1093,7 @@ SweepResult sweep(const SweepOptions& opt) {
   res.threads = nthreads;
   res.negation = all.neg;
   res.odd_evaluated = opt.evaluate_odd;
+  res.simd = opt.simd ? HWY_DYNAMIC_DISPATCH(KernelTarget)() : "scalar";
   res.int32_identity_mismatches = all.ident_mismatch;
   res.first_int32_identity_mismatch = all.first_ident;
   for (int s = 0; s < 2; ++s) {
@@ -813,3 +1130,4 @@ SweepResult sweep(const SweepOptions& opt) {
 }
 
 }  // namespace quadcheck::oracle::invsqrt
+#endif  // HWY_ONCE

@@ -143,7 +143,8 @@ struct Extreme {
   double rel_err_double = 0;       // as the sweep computed it
   std::string rel_err_exact;       // 30 significant digits, from the 160-bit recheck
   std::uint64_t attained_by = 0;   // inputs with exactly this error
-  std::uint64_t candidates = 0;    // inputs rechecked in 160 bits
+  std::uint64_t candidates = 0;    // inputs rechecked in 160 bits: those within the
+                                   // tolerance of the best (whatever the thread count)
 };
 
 struct ErrStats {
@@ -191,6 +192,12 @@ struct SweepOptions {
   // the model is run on every input for all four variants, and `negation`
   // checks the theorem on each (about 1.4 times the time).
   bool evaluate_odd = false;
+  // true (default): the row passes run as Highway SIMD kernels, dispatched at
+  // run time to the best target the CPU has (or `simd_target`, one of
+  // simd_targets()); false: the scalar loops. The results are the same bytes
+  // either way (tests/invsqrt, docs/invsqrt.md).
+  bool simd = true;
+  std::string simd_target;  // "" = the best; else e.g. "AVX3", "AVX2", "SSE4", "EMU128"
   // Called from the calling thread about every 0.25 s with (done, total).
   std::function<void(std::uint64_t, std::uint64_t)> progress;
 };
@@ -208,6 +215,7 @@ struct SweepResult {
   std::array<std::array<ProfileResult, 2>, kReads> profiles;
   bool odd_evaluated = false;               // SweepOptions::evaluate_odd
   std::array<NegationCheck, 2> negation{};  // per sub; a tautology unless odd_evaluated
+  std::string simd;  // the Highway target the row passes ran on, or "scalar"
   std::uint64_t int32_identity_mismatches = 0;
   std::uint32_t first_int32_identity_mismatch = kNoInput;
   // Reference binades of the scale-invariance check.
@@ -218,7 +226,13 @@ struct SweepResult {
   }
 };
 
+// Throws std::invalid_argument on a range outside [0, 2^32] or an unknown
+// simd_target. Selecting a simd_target sets Highway's process-wide target
+// choice for the duration of the call: run one such sweep at a time.
 SweepResult sweep(const SweepOptions& opt);
+
+// The Highway targets compiled in and supported by this CPU, best first.
+std::vector<std::string> simd_targets();
 
 // The relative error of y against 1/sqrt(x) in 160-bit arithmetic, as a
 // decimal string with `digits` significant digits, and rounded to double.
