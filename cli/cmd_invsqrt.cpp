@@ -281,6 +281,7 @@ void register_invsqrt(CLI::App& app) {
     bool full = false;
     bool scalar = false;
     std::string simd_target;
+    bool list_targets = false;
   };
   auto opts = std::make_shared<Opts>();
   cmd->add_option("--out", opts->out, "Write the JSON result to FILE")->type_name("FILE.json");
@@ -300,9 +301,15 @@ void register_invsqrt(CLI::App& app) {
                   "Highway target of the SIMD kernels (default: the best this CPU runs), e.g. AVX3, "
                   "AVX2, SSE4, EMU128; not recorded in the JSON, which does not depend on it")
       ->excludes("--scalar");
+  cmd->add_flag("--simd-targets", opts->list_targets,
+                "Print the SIMD targets this CPU runs (best first), one a line, and exit");
   cmd->callback([opts, &app]() {
     (void)app;
     run_job("invsqrt", [opts]() {
+      if (opts->list_targets) {
+        for (const std::string& t : iv::simd_targets()) std::printf("%s\n", t.c_str());
+        return kExitOk;
+      }
       iv::SweepOptions so;
       so.begin = parse_bound(opts->begin, "--begin");
       so.end = parse_bound(opts->end, "--end");

@@ -262,6 +262,29 @@ std::uint32_t ScaleMismatches(const std::uint32_t* HWY_RESTRICT y, const std::ui
   return count;
 }
 
+// The number of u in [u0, u0 + n) with invsqrt_estimate_bits(u, int32, 0) !=
+// invsqrt_estimate_bits(u, lp64, u >> 31) (the int32 read identity).
+std::uint32_t Int32IdentityMismatches(std::uint32_t u0, std::uint32_t n) {
+  const U32 du;
+  const std::uint32_t L = static_cast<std::uint32_t>(hn::Lanes(du));
+  const auto magic = hn::Set(du, core::kInvSqrtMagic), sign = hn::Set(du, core::kSignBit);
+  const auto iota = hn::Iota(du, 0);
+  std::uint32_t i = 0, count = 0;
+  for (; i + L <= n; i += L) {
+    const auto u = hn::Add(hn::Set(du, u0 + i), iota);
+    const auto half = hn::ShiftRight<1>(u);
+    const auto e32 = hn::Sub(magic, hn::Or(half, hn::And(u, sign)));                       // int32
+    const auto e64 = hn::Sub(magic, hn::Or(half, hn::ShiftLeft<31>(hn::ShiftRight<31>(u))));  // lp64
+    count += static_cast<std::uint32_t>(hn::CountTrue(du, hn::Ne(e32, e64)));
+  }
+  for (; i < n; ++i) {
+    const std::uint32_t u = u0 + i;
+    count += static_cast<std::uint32_t>(core::invsqrt_estimate_bits(u, core::InvSqrtRead::kInt32, 0) !=
+                                        core::invsqrt_estimate_bits(u, core::InvSqrtRead::kLp64, u >> 31));
+  }
+  return count;
+}
+
 // The target these kernels were compiled for (what the dispatch chose).
 const char* KernelTarget() { return hwy::TargetName(HWY_TARGET); }
 
@@ -279,6 +302,7 @@ HWY_EXPORT(MinMaxU32);
 HWY_EXPORT(RelErrRow);
 HWY_EXPORT(ScaleMismatches);
 HWY_EXPORT(KernelTarget);
+HWY_EXPORT(Int32IdentityMismatches);
 
 
 namespace mp = boost::multiprecision;
@@ -829,10 +853,14 @@ struct Worker {
     // Input classes and the int32 read identity.
     {
       std::uint32_t mism = 0;
-      for (std::uint32_t i = 0; i < n; ++i) {
-        const std::uint32_t u = base | (m_lo + i);
-        mism += static_cast<std::uint32_t>(core::invsqrt_estimate_bits(u, core::InvSqrtRead::kInt32, 0) !=
-                                           core::invsqrt_estimate_bits(u, core::InvSqrtRead::kLp64, u >> 31));
+      if (simd) {
+        mism = HWY_DYNAMIC_DISPATCH(Int32IdentityMismatches)(base | m_lo, n);
+      } else {
+        for (std::uint32_t i = 0; i < n; ++i) {
+          const std::uint32_t u = base | (m_lo + i);
+          mism += static_cast<std::uint32_t>(core::invsqrt_estimate_bits(u, core::InvSqrtRead::kInt32, 0) !=
+                                             core::invsqrt_estimate_bits(u, core::InvSqrtRead::kLp64, u >> 31));
+        }
       }
       if (mism) {
         ident_mismatch += mism;
