@@ -12,6 +12,8 @@ packages=(
   libglm-dev                                 # core/ vector types
   libcli11-dev                               # cli/ (CLI11)
   nlohmann-json3-dev                         # vectors/ (JSON Lines)
+  libhwy-dev                                 # SIMD with runtime dispatch (Highway): the invsqrt sweep
+  python3                                    # tests/matrix/compare.py
 )
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi

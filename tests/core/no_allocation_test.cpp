@@ -62,7 +62,8 @@ TEST(CoreAllocation, EvaluateAllocatesNothing) {
 // The counter works: a vector allocation is seen (so the zero above means something).
 TEST(CoreAllocation, CounterSeesAnAllocation) {
   const long before = g_allocations.load();
-  auto* p = new std::array<float, 64>{};
+  // volatile: clang may otherwise elide a new/delete pair ([expr.new]/10).
+  std::array<float, 64>* volatile p = new std::array<float, 64>{};
   EXPECT_GT(g_allocations.load() - before, 0);
   delete p;
 }

@@ -6,6 +6,7 @@
 #   threaded_jobs.sh QUADCHECK WORKDIR JOB      JOB: judge | invsqrt
 # (judge runs the error bound on its workers, with both --bound-method values.)
 set -euo pipefail
+export SOURCE_DATE_EPOCH=0  # the output headers' date, so files compare byte for byte
 q=$1 work=$2 job=$3
 rm -rf "$work" && mkdir -p "$work" && cd "$work"
 case "$job" in
