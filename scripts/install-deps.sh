@@ -13,7 +13,8 @@ packages=(
   libcli11-dev                               # cli/ (CLI11)
   nlohmann-json3-dev                         # vectors/ (JSON Lines)
   libhwy-dev                                 # SIMD with runtime dispatch (Highway): the invsqrt sweep
-  python3                                    # tests/matrix/compare.py
+  python3                                    # hw/ tests (hw/pynq, compare.py), tests/matrix/compare.py; configure fails without it
+  tcl                                        # hw/ tests: tclsh runs csim.tcl in the vitis_hls stand-in
 )
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
