@@ -7,13 +7,20 @@ cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 jobs=$(nproc)
 # The release build (g++) is the matrix reference (label matrix, docs/builds.md).
-cmake --preset release -DQUADCHECK_MATRIX_REFERENCE=ON >/dev/null
+# CI builds three of the six matrix configurations: every compiler and every
+# flag level at least once beside the release (g++ -O3) and clang (-O3)
+# presets; QUADCHECK_MATRIX_CONFIGS="gcc-O0 gcc-O2 gcc-O3-native clang-O0
+# clang-O2 clang-O3-native" runs all six (the nightly job).
+matrix_configs=${QUADCHECK_MATRIX_CONFIGS:-gcc-O0 clang-O2 gcc-O3-native}
+cmake --preset release -DQUADCHECK_MATRIX_REFERENCE=ON \
+  -DQUADCHECK_MATRIX_BUILDS="clang=$PWD/build/clang;${matrix_configs// /;}" >/dev/null
 cmake --build --preset release -j "$jobs"
 # clang 14, the whole tree (a matrix point too), and the compiler/flags matrix:
 # the `quadcheck` command alone in each extra configuration.
 cmake --preset clang >/dev/null
 cmake --build --preset clang -j "$jobs"
-QUADCHECK_MATRIX_JOBS="$jobs" bash scripts/matrix.sh build
+# shellcheck disable=SC2086
+QUADCHECK_MATRIX_JOBS="$jobs" bash scripts/matrix.sh build $matrix_configs
 # ThreadSanitizer: the threaded jobs (label tsan).
 cmake --preset tsan >/dev/null
 cmake --build --preset tsan -j "$jobs"
