@@ -16,7 +16,7 @@ packages=(
   libssl-dev                                 # vectors/ (SHA-256 digest of vector files)
   libtomlplusplus-dev                        # gate/ (gate policy files, TOML)
   libz3-dev                                  # solver/ (z3 C++ API, QF_FP)
-  python3                                    # hw/ tests (hw/pynq, compare.py); configure fails without it
+  python3                                    # hw/ tests (hw/pynq, compare.py), tests/matrix/compare.py; configure fails without it
   tcl                                        # hw/ tests: tclsh runs csim.tcl in the vitis_hls stand-in
   jq zip unzip                               # scripts/nightly.sh (summaries), fuzz/ossfuzz_test.sh (seed zips)
   python3-matplotlib                         # reports/plot (the plots of report, campaign, sweep)
