@@ -38,7 +38,7 @@ namespace qv = quadcheck::vectors;
 using core::bits;
 using core::from_bits;
 using qv::Coeffs;
-using qv::step_ulps;
+using core::step_ulps;
 using qv::Vector;
 
 const core::Profile kIntended{};
@@ -503,19 +503,25 @@ std::vector<core::Output> signature(const Vector& v) {
 Vector random_probe(qv::Rng& rng) {
   const double r = rng.uniform(0.3, 2.0);
   const double cz = rng.uniform(-1, 1);
-  Coeffs q = qv::sphere(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), cz, r);
+  // One draw per statement: the order of a call's arguments is the compiler's.
+  const double cy = rng.uniform(-0.3, 0.3);
+  const double cx = rng.uniform(-0.3, 0.3);
+  Coeffs q = qv::sphere(cx, cy, cz, r);
   const int scale_exp = static_cast<int>(rng.between(-150, 130));
   const int ray_exp = static_cast<int>(rng.between(-70, 60));
   const int mode = static_cast<int>(rng.below(6));
   for (auto& x : q)
     if (mode != 0) x = static_cast<float>(std::ldexp(static_cast<double>(x), mode == 1 ? scale_exp : scale_exp / 2));
-  core::Ray ray = ray_of(static_cast<float>(rng.uniform(-0.2, 0.2)), static_cast<float>(rng.uniform(-0.2, 0.2)),
-                         static_cast<float>(-5 - rng.uniform(0, 2)), static_cast<float>(rng.uniform(-0.1, 0.1)),
-                         static_cast<float>(rng.uniform(-0.1, 0.1)), 1.0F);
+  const auto dy = static_cast<float>(rng.uniform(-0.1, 0.1));
+  const auto dx = static_cast<float>(rng.uniform(-0.1, 0.1));
+  const auto oz = static_cast<float>(-5 - rng.uniform(0, 2));
+  const auto oy = static_cast<float>(rng.uniform(-0.2, 0.2));
+  const auto ox = static_cast<float>(rng.uniform(-0.2, 0.2));
+  core::Ray ray = ray_of(ox, oy, oz, dx, dy, 1.0F);
   if (mode >= 3)
     for (auto& d : ray.direction) d = static_cast<float>(std::ldexp(static_cast<double>(d), ray_exp));
   if (mode >= 4 || rng.coin(0.3)) {
-    const auto specials = qv::special_floats();
+    const auto specials = core::float_class_specials();
     const float s = from_bits(specials[rng.below(specials.size())].bits);
     const std::size_t w = rng.below(16);
     if (w < 6) (w < 3 ? ray.origin[w] : ray.direction[w - 3]) = s;
@@ -679,9 +685,14 @@ Vector random_general(qv::Rng& rng) {
                                    qv::QuadricKind::kEllipticParaboloid, qv::QuadricKind::kCone};
   const auto kind = kinds[rng.below(4)];
   const qv::Shape shape = qv::make_shape(kind, qv::random_shape_params(kind, rng, -1, 1));
-  const core::Ray ray = ray_of(static_cast<float>(rng.uniform(-0.5, 0.5)), static_cast<float>(rng.uniform(-0.5, 0.5)),
-                               static_cast<float>(-4 - rng.uniform(0, 2)), static_cast<float>(rng.uniform(-0.2, 0.2)),
-                               static_cast<float>(rng.uniform(-0.2, 0.2)), static_cast<float>(rng.uniform(0.5, 1.5)));
+  // One draw per statement (argument order is the compiler's), last argument first.
+  const auto dz = static_cast<float>(rng.uniform(0.5, 1.5));
+  const auto dy = static_cast<float>(rng.uniform(-0.2, 0.2));
+  const auto dx = static_cast<float>(rng.uniform(-0.2, 0.2));
+  const auto oz = static_cast<float>(-4 - rng.uniform(0, 2));
+  const auto oy = static_cast<float>(rng.uniform(-0.5, 0.5));
+  const auto ox = static_cast<float>(rng.uniform(-0.5, 0.5));
+  const core::Ray ray = ray_of(ox, oy, oz, dx, dy, dz);
   return make(ray, {shape.coeffs});
 }
 

@@ -163,7 +163,13 @@ Coeffs random_quadric(Rng& rng, dvec3 lo, dvec3 hi) {
     case 3: return cone(c, rng.uniform(0.1, 2.0), axis, angle);
     case 4: return hyperboloid(c, {radius(), radius(), radius()}, axis, angle);
     case 5: return paraboloid(c, radius(), axis, angle);
-    default: return plane(random_unit(rng), rng.uniform(-5, 5));
+    default: {
+      // Function arguments are evaluated in an order the compiler chooses:
+      // each draw is its own statement so every compiler draws alike.
+      const double offset = rng.uniform(-5, 5);
+      const dvec3 normal = random_unit(rng);
+      return plane(normal, offset);
+    }
   }
 }
 
@@ -177,7 +183,8 @@ std::vector<Coeffs> scene_b(Rng& rng) {
 void random_vectors(Rng& rng, const VectorSink& sink) {
   for (int k = 0; k < kRandom; ++k) {
     const dvec3 origin{rng.uniform(-8, 8), rng.uniform(-8, 8), rng.uniform(-8, 8)};
-    const dvec3 dir = random_unit(rng) * std::exp2(rng.uniform(-3, 3));
+    const double length = std::exp2(rng.uniform(-3, 3));  // drawn first, in its own statement
+    const dvec3 dir = random_unit(rng) * length;
     std::vector<Coeffs> quads;
     const auto n = rng.between(1, 50);
     for (std::int64_t q = 0; q < n; ++q) {
