@@ -15,7 +15,7 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 all_configs="gcc-O0 gcc-O2 gcc-O3-native clang-O0 clang-O2 clang-O3-native"
 # The vector sets compared, NAME:ARGUMENTS OF `quadcheck gen` (one entry per set).
 sets=("default:")
-# The gate set, once `quadcheck gen --set gate` exists: sets+=("gate:--set gate")
+sets+=("gate:--set gate")
 export SOURCE_DATE_EPOCH=0  # the vector files' header date
 
 presets() {  # the profile presets, as `quadcheck eval --help` lists them
