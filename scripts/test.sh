@@ -1,17 +1,16 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds quadcheck and runs every test.
-#   bash scripts/test.sh            # release, clang, matrix and tsan builds; every ctest label but nightly
+#   bash scripts/test.sh            # release, clang, matrix, sanitizer and fuzz builds; every ctest label but nightly
 # QUADCHECK_SCALE=100 raises the case counts of property and fuzz-replay tests.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 jobs=$(nproc)
-# The release build (g++) is the matrix reference (label matrix, docs/builds.md).
-# CI builds three of the six matrix configurations: every compiler and every
-# flag level at least once beside the release (g++ -O3) and clang (-O3)
-# presets; QUADCHECK_MATRIX_CONFIGS="gcc-O0 gcc-O2 gcc-O3-native clang-O0
-# clang-O2 clang-O3-native" runs all six (the nightly job).
-matrix_configs=${QUADCHECK_MATRIX_CONFIGS:-gcc-O0 clang-O2 gcc-O3-native}
+# The release build (g++ -O3) is the matrix reference (label matrix,
+# docs/builds.md); CI compares the clang preset (clang -O3) and g++ -O0 with
+# it. scripts/nightly-tests.sh runs all six configurations, the tsan preset
+# and the label nightly.
+matrix_configs=${QUADCHECK_MATRIX_CONFIGS:-gcc-O0}
 cmake --preset release -DQUADCHECK_MATRIX_REFERENCE=ON \
   -DQUADCHECK_MATRIX_BUILDS="clang=$PWD/build/clang;${matrix_configs// /;}" >/dev/null
 cmake --build --preset release -j "$jobs"
@@ -21,9 +20,6 @@ cmake --preset clang >/dev/null
 cmake --build --preset clang -j "$jobs"
 # shellcheck disable=SC2086
 QUADCHECK_MATRIX_JOBS="$jobs" bash scripts/matrix.sh build $matrix_configs
-# ThreadSanitizer: the threaded jobs (label tsan).
-cmake --preset tsan >/dev/null
-cmake --build --preset tsan -j "$jobs"
 # Sanitizer build of the parts that read files and the core: bad input must
 # never crash, and the core has no undefined behaviour of its own.
 cmake --preset asan-ubsan >/dev/null
@@ -43,8 +39,6 @@ echo "== ctest: release (every label but nightly) =="
 ctest --preset release -j "$jobs" -LE nightly || status=1
 echo "== ctest: clang (the same tests as release) =="
 ctest --preset clang -j "$jobs" -LE nightly || status=1
-echo "== ctest: tsan (label tsan) =="
-ctest --preset tsan -j "$jobs" || status=1
 echo "== ctest: asan-ubsan (label unit) =="
 ctest --preset asan-ubsan -j "$jobs" -L unit || status=1
 exit $status

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# The nightly job's tests: what CI leaves out for time (docs/builds.md).
+#   bash scripts/nightly-tests.sh
+# Builds as scripts/test.sh does, then all six compiler/flags matrix
+# configurations, the ThreadSanitizer preset (label tsan), and runs the label
+# nightly (mutation run, solver suites, OSS-Fuzz build, the nightly fuzzing
+# job's own test). Fuzzing itself is scripts/nightly.sh (docs/fuzzing.md).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+jobs=$(nproc)
+configs="gcc-O0 gcc-O2 gcc-O3-native clang-O0 clang-O2 clang-O3-native"
+cmake --preset release -DQUADCHECK_MATRIX_REFERENCE=ON \
+  -DQUADCHECK_MATRIX_BUILDS="clang=$PWD/build/clang;${configs// /;}" >/dev/null
+cmake --build --preset release -j "$jobs"
+cmake --preset clang >/dev/null
+cmake --build --preset clang -j "$jobs"
+# shellcheck disable=SC2086
+QUADCHECK_MATRIX_JOBS="$jobs" bash scripts/matrix.sh build $configs
+cmake --preset tsan >/dev/null
+cmake --build --preset tsan -j "$jobs"
+status=0
+echo "== ctest: release, labels matrix and nightly =="
+ctest --preset release -j "$jobs" -L 'matrix|nightly' || status=1
+echo "== ctest: tsan (label tsan) =="
+ctest --preset tsan -j "$jobs" || status=1
+exit $status
