@@ -2,8 +2,8 @@
 # The nightly job's tests: what CI leaves out for time (docs/builds.md).
 #   bash scripts/nightly-tests.sh
 # Builds as scripts/test.sh does, then all six compiler/flags matrix
-# configurations, the ThreadSanitizer preset (label tsan), and runs the label
-# nightly (mutation run, solver suites, OSS-Fuzz build, the nightly fuzzing
+# configurations, the ThreadSanitizer preset (label tsan), runs the clang
+# build's tests (every label but nightly) and the label nightly (mutation run, solver suites, OSS-Fuzz build, the nightly fuzzing
 # job's own test). Fuzzing itself is scripts/nightly.sh (docs/fuzzing.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,6 +22,8 @@ cmake --build --preset tsan -j "$jobs"
 status=0
 echo "== ctest: release, labels matrix and nightly =="
 ctest --preset release -j "$jobs" -L 'matrix|nightly' || status=1
+echo "== ctest: clang (the same tests as release) =="
+ctest --preset clang -j "$jobs" -LE nightly || status=1
 echo "== ctest: tsan (label tsan) =="
 ctest --preset tsan -j "$jobs" || status=1
 exit $status

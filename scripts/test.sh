@@ -14,8 +14,9 @@ matrix_configs=${QUADCHECK_MATRIX_CONFIGS:-gcc-O0}
 cmake --preset release -DQUADCHECK_MATRIX_REFERENCE=ON \
   -DQUADCHECK_MATRIX_BUILDS="clang=$PWD/build/clang;${matrix_configs// /;}" >/dev/null
 cmake --build --preset release -j "$jobs"
-# clang 14, the whole tree (a matrix point too), and the compiler/flags matrix:
-# the `quadcheck` command alone in each extra configuration.
+# clang 14, the whole tree with -Werror (a matrix point too; its own ctest run
+# is in scripts/nightly-tests.sh), and the compiler/flags matrix: the
+# `quadcheck` command alone in each extra configuration.
 cmake --preset clang >/dev/null
 cmake --build --preset clang -j "$jobs"
 # shellcheck disable=SC2086
@@ -37,8 +38,6 @@ if [ "$fuzz_status" -ne 0 ]; then status=1; fi
 # `ctest --preset release -L nightly`); every other label runs here.
 echo "== ctest: release (every label but nightly) =="
 ctest --preset release -j "$jobs" -LE nightly || status=1
-echo "== ctest: clang (the same tests as release) =="
-ctest --preset clang -j "$jobs" -LE nightly || status=1
 echo "== ctest: asan-ubsan (label unit) =="
 ctest --preset asan-ubsan -j "$jobs" -L unit || status=1
 exit $status
