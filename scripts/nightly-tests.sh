@@ -2,8 +2,9 @@
 # The nightly job's tests: what CI leaves out for time (docs/builds.md).
 #   bash scripts/nightly-tests.sh
 # Builds as scripts/test.sh does, then all six compiler/flags matrix
-# configurations, the ThreadSanitizer preset (label tsan), runs the clang
-# build's tests (every label but nightly) and the label nightly (mutation run, solver suites, OSS-Fuzz build, the nightly fuzzing
+# configurations and the ThreadSanitizer preset; runs the clang build's tests
+# (every label but nightly), the labels matrix and tsan, and the label
+# nightly (mutation run, solver suites, OSS-Fuzz build, the nightly fuzzing
 # job's own test). Fuzzing itself is scripts/nightly.sh (docs/fuzzing.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
