@@ -510,8 +510,15 @@ class RunBoardTest(Base):
         rc, q = self.run_main(FakeBoard(stand_in, hang_at={1}), vin, rout, "--timeout", "0.001")
         self.assertEqual(rc, 1, q.err.getvalue())
         self.assertEqual(read_json_lines(rout)[2]["status"], "board_timeout")
+        # board results name no profile: quadcheck judge refuses them without --profile
         p = subprocess.run([qc, "judge", "--in", vin, "--results", rout, "--out", self.path("j.jsonl"),
                             "--threads", "1"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        self.assertEqual(p.returncode, 2, p.stderr.decode())
+        self.assertIn("--profile", p.stderr.decode())
+        self.assertFalse(os.path.exists(self.path("j.jsonl")))
+        p = subprocess.run([qc, "judge", "--in", vin, "--results", rout, "--out", self.path("j.jsonl"),
+                            "--threads", "1", "--profile", "csim-lp64"],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE)
         self.assertEqual(p.returncode, 0, p.stderr.decode())
         self.assertEqual(len(read_json_lines(self.path("j.jsonl"))), len(rows) + 1)
 
