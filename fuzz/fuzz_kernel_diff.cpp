@@ -127,7 +127,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 #ifdef QUADCHECK_LIBFUZZER
 // The structure-aware mutator (fuzz_mutator.hpp); no prefix before the vector.
 namespace {
-void no_prefix(qf::Bytes&) {}
+void no_prefix(qb::Bytes&) {}
 }  // namespace
 QUADCHECK_FUZZ_CUSTOM_MUTATOR(layout::kMaxQuads, no_prefix)
 #endif

@@ -183,7 +183,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
 #ifdef QUADCHECK_LIBFUZZER
 namespace {
-void read_prefix(qf::Bytes& in) { (void)qf::pick_profile(in); }
+void read_prefix(qb::Bytes& in) { (void)qb::pick_profile(in); }
 }  // namespace
 QUADCHECK_FUZZ_CUSTOM_MUTATOR(kMaxQuads, read_prefix)
 #endif
