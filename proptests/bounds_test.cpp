@@ -381,9 +381,12 @@ QC_PROP(Bounds, ErrorWithinBoundFlipsOnlyAtRisk, 3000, ()) {
       const bool flagged = qo::flip_flagged(j, b);
       if (!flagged) RC_FAIL(std::string(preset.name) + std::string(": ") + qo::class_name(j.rounding) + " not at risk: " + b.describe());
     }
-    // Nothing at risk: the kernel's decisions are (a)'s, so its hit is (a)'s.
+    // Nothing at risk: the kernel's decisions are (a)'s, so its hit is (a)'s;
+    // what differs is rounding, or an overflow on the hit's path (an inf or
+    // NaN in the hit point, gradient or |n|^2 takes rounding_only's place).
     if (!b.any_at_risk()) {
-      RC_ASSERT(j.rounding == qo::Class::kAgreesExactly || j.rounding == qo::Class::kRoundingOnly);
+      RC_ASSERT(j.rounding == qo::Class::kAgreesExactly || j.rounding == qo::Class::kRoundingOnly ||
+                qo::is_overflow(j.rounding));
       RC_ASSERT(tr.index == j.exact_kernel.index);
       RC_ASSERT(tr.index < 0 || c.same_hit);
     }
