@@ -33,6 +33,7 @@ add_subdirectory(reports)
 add_subdirectory(sweep)
 add_subdirectory(gate)
 add_subdirectory(solver)
+add_subdirectory(variants)
 add_subdirectory(cli)
 
 if(QUADCHECK_BUILD_TESTS)

@@ -19,3 +19,8 @@ target_compile_options(bench_listing_o2 PRIVATE -O2 -ffp-contract=off -fno-fast-
 target_include_directories(bench_listing_o2 PRIVATE ${PROJECT_SOURCE_DIR}/hw/kernel)
 set_target_properties(bench_listing_o2 PROPERTIES CXX_STANDARD 20 CXX_EXTENSIONS OFF)
 target_link_libraries(bench_core PRIVATE quadcheck::core_batch bench_listing_o2)
+
+# Kernel variants, time per test on the sets of `quadcheck variants`
+# (docs/variants.md): BM_Variant/<variant>/<set>.
+add_executable(bench_variants bench_variants.cpp)
+target_link_libraries(bench_variants PRIVATE quadcheck::variants benchmark::benchmark quadcheck_warnings)

@@ -38,6 +38,7 @@ void register_all(CLI::App& app) {
   register_solve(app);
   register_equiv(app);
   register_merge(app);
+  register_variants(app);
 }
 
 }  // namespace quadcheck::cli

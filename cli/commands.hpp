@@ -35,5 +35,6 @@ void register_identify(CLI::App& app);
 void register_solve(CLI::App& app);
 void register_equiv(CLI::App& app);
 void register_merge(CLI::App& app);
+void register_variants(CLI::App& app);
 
 }  // namespace quadcheck::cli

@@ -57,18 +57,29 @@ inline float invsqrt_estimate(float n, InvSqrtRead read, std::uint32_t beyond) {
   return from_bits(invsqrt_estimate_bits(bits(n), read, beyond));
 }
 
+// One Newton step of calcInvSqRoot: y * (threehalfs - ((n * 0.5F) * y * y)),
+// with half_n = n * 0.5F already formed.
+template <typename A, typename V>
+inline V newton_step(const V& half_n, const V& y) {
+  const V t1 = A::mul(half_n, y);
+  const V t2 = A::mul(t1, y);
+  const V f = A::sub(A::constant(1.5F), t2);
+  return A::mul(y, f);
+}
+
+// n * 0.5F, n as the multiplier core sees it.
+template <typename A, typename V>
+inline V half_of(const V& n) {
+  return A::mul(A::load(n), A::constant(0.5F));
+}
+
 // calcInvSqRoot under an arithmetic policy, on the policy's values (floats for
 // the model; any value type whose policy has load, constant, mul and sub).
 template <typename A, typename V>
 inline BasicInvSqrtTrace<V> inv_sqrt_traced(const V& n, InvSqrtRead read, std::uint32_t beyond) {
-  const V threehalfs = A::constant(1.5F);
   // The bit reinterpretation is not a float operation: no flushing of n here.
   const V y0 = invsqrt_estimate(n, read, beyond);
-  const V half_n = A::mul(A::load(n), A::constant(0.5F));  // n as the multiplier core sees it
-  const V t1 = A::mul(half_n, y0);
-  const V t2 = A::mul(t1, y0);
-  const V f = A::sub(threehalfs, t2);
-  return {y0, A::mul(y0, f)};
+  return {y0, newton_step<A>(half_of<A>(n), y0)};
 }
 
 template <typename A, typename V>

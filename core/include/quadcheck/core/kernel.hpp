@@ -148,54 +148,106 @@ struct Quadratic {
 // the listing, add and mul; its values may be floats (the model), any type
 // that carries a float with more (the error bounds replay this very code, so
 // the evaluation order exists once), or terms (solver/).
+// The ten coefficients of one quadric as `Ops` values (a..j, layout order).
 template <typename Ops, typename W>
-inline auto quadratic(const W* q, const BasicRay<W>& ray) {
+inline auto load_quadric(const W* q) {
+  using V = decltype(Ops::load(q[0]));
+  std::array<V, layout::kCoeffsPerQuad> k{};
+  for (std::size_t n = 0; n < layout::kCoeffsPerQuad; ++n) k[n] = Ops::load(q[n]);
+  return k;
+}
+
+// A = (a*dx*dx) + (2*b*dx*dy) + (2*c*dx*dz) + (e*dy*dy) + (2*f*dy*dz) + (h*dz*dz):
+// the direction's terms only (kernel variants that hoist B and C use it alone).
+template <typename Ops, typename V>
+inline V quadratic_a(const std::array<V, layout::kCoeffsPerQuad>& k, const std::array<V, 3>& d) {
   using namespace layout;
-  using V = decltype(Ops::load(ray.origin[0]));
-  const V px = Ops::load(ray.origin[0]), py = Ops::load(ray.origin[1]), pz = Ops::load(ray.origin[2]);
-  const V dx = Ops::load(ray.direction[0]), dy = Ops::load(ray.direction[1]),
-          dz = Ops::load(ray.direction[2]);
-  const V a = Ops::load(q[kA]), b = Ops::load(q[kB]), c = Ops::load(q[kC]), d = Ops::load(q[kD]),
-          e = Ops::load(q[kE]);
-  const V f = Ops::load(q[kF]), g = Ops::load(q[kG]), h = Ops::load(q[kH]), i = Ops::load(q[kI]),
-          j = Ops::load(q[kJ]);
   const V two = Ops::constant(2.0F);  // the int 2, converted
   auto mul3 = [](const V& x, const V& y, const V& z) { return Ops::mul(Ops::mul(x, y), z); };
+  const V &dx = d[0], &dy = d[1], &dz = d[2];
+  V Aq = mul3(k[kA], dx, dx);
+  Aq = Ops::add(Aq, mul3(Ops::mul(two, k[kB]), dx, dy));
+  Aq = Ops::add(Aq, mul3(Ops::mul(two, k[kC]), dx, dz));
+  Aq = Ops::add(Aq, mul3(k[kE], dy, dy));
+  Aq = Ops::add(Aq, mul3(Ops::mul(two, k[kF]), dy, dz));
+  Aq = Ops::add(Aq, mul3(k[kH], dz, dz));
+  return Aq;
+}
 
-  // A = (a*dx*dx) + (2*b*dx*dy) + (2*c*dx*dz) + (e*dy*dy) + (2*f*dy*dz) + (h*dz*dz)
-  V Aq = mul3(a, dx, dx);
-  Aq = Ops::add(Aq, mul3(Ops::mul(two, b), dx, dy));
-  Aq = Ops::add(Aq, mul3(Ops::mul(two, c), dx, dz));
-  Aq = Ops::add(Aq, mul3(e, dy, dy));
-  Aq = Ops::add(Aq, mul3(Ops::mul(two, f), dy, dz));
-  Aq = Ops::add(Aq, mul3(h, dz, dz));
+// B = 2 * ((a*px*dx) + (b*(px*dy + dx*py)) + (c*(px*dz + dx*pz)) + (d*dx)
+//        + (e*py*dy) + (f*(py*dz + dy*pz)) + (g*dy) + (h*pz*dz) + (i*dz))
+template <typename Ops, typename V>
+inline V quadratic_b(const std::array<V, layout::kCoeffsPerQuad>& k, const std::array<V, 3>& p,
+                     const std::array<V, 3>& d) {
+  using namespace layout;
+  const V two = Ops::constant(2.0F);
+  auto mul3 = [](const V& x, const V& y, const V& z) { return Ops::mul(Ops::mul(x, y), z); };
+  const V &px = p[0], &py = p[1], &pz = p[2], &dx = d[0], &dy = d[1], &dz = d[2];
+  V s = mul3(k[kA], px, dx);
+  s = Ops::add(s, Ops::mul(k[kB], Ops::add(Ops::mul(px, dy), Ops::mul(dx, py))));
+  s = Ops::add(s, Ops::mul(k[kC], Ops::add(Ops::mul(px, dz), Ops::mul(dx, pz))));
+  s = Ops::add(s, Ops::mul(k[kD], dx));
+  s = Ops::add(s, mul3(k[kE], py, dy));
+  s = Ops::add(s, Ops::mul(k[kF], Ops::add(Ops::mul(py, dz), Ops::mul(dy, pz))));
+  s = Ops::add(s, Ops::mul(k[kG], dy));
+  s = Ops::add(s, mul3(k[kH], pz, dz));
+  s = Ops::add(s, Ops::mul(k[kI], dz));
+  return Ops::mul(two, s);
+}
 
-  // B = 2 * ((a*px*dx) + (b*(px*dy + dx*py)) + (c*(px*dz + dx*pz)) + (d*dx)
-  //        + (e*py*dy) + (f*(py*dz + dy*pz)) + (g*dy) + (h*pz*dz) + (i*dz))
-  V s = mul3(a, px, dx);
-  s = Ops::add(s, Ops::mul(b, Ops::add(Ops::mul(px, dy), Ops::mul(dx, py))));
-  s = Ops::add(s, Ops::mul(c, Ops::add(Ops::mul(px, dz), Ops::mul(dx, pz))));
-  s = Ops::add(s, Ops::mul(d, dx));
-  s = Ops::add(s, mul3(e, py, dy));
-  s = Ops::add(s, Ops::mul(f, Ops::add(Ops::mul(py, dz), Ops::mul(dy, pz))));
-  s = Ops::add(s, Ops::mul(g, dy));
-  s = Ops::add(s, mul3(h, pz, dz));
-  s = Ops::add(s, Ops::mul(i, dz));
-  const V Bq = Ops::mul(two, s);
+// C = (a*px*px) + (2*b*px*py) + (2*c*px*pz) + (2*d*px) + (e*py*py)
+//   + (2*f*py*pz) + (2*g*py) + (h*pz*pz) + (2*i*pz) + (j): the origin's terms only.
+template <typename Ops, typename V>
+inline V quadratic_c(const std::array<V, layout::kCoeffsPerQuad>& k, const std::array<V, 3>& p) {
+  using namespace layout;
+  const V two = Ops::constant(2.0F);
+  auto mul3 = [](const V& x, const V& y, const V& z) { return Ops::mul(Ops::mul(x, y), z); };
+  const V &px = p[0], &py = p[1], &pz = p[2];
+  V Cq = mul3(k[kA], px, px);
+  Cq = Ops::add(Cq, mul3(Ops::mul(two, k[kB]), px, py));
+  Cq = Ops::add(Cq, mul3(Ops::mul(two, k[kC]), px, pz));
+  Cq = Ops::add(Cq, Ops::mul(Ops::mul(two, k[kD]), px));
+  Cq = Ops::add(Cq, mul3(k[kE], py, py));
+  Cq = Ops::add(Cq, mul3(Ops::mul(two, k[kF]), py, pz));
+  Cq = Ops::add(Cq, Ops::mul(Ops::mul(two, k[kG]), py));
+  Cq = Ops::add(Cq, mul3(k[kH], pz, pz));
+  Cq = Ops::add(Cq, Ops::mul(Ops::mul(two, k[kI]), pz));
+  Cq = Ops::add(Cq, k[kJ]);
+  return Cq;
+}
 
-  // C = (a*px*px) + (2*b*px*py) + (2*c*px*pz) + (2*d*px) + (e*py*py)
-  //   + (2*f*py*pz) + (2*g*py) + (h*pz*pz) + (2*i*pz) + (j)
-  V Cq = mul3(a, px, px);
-  Cq = Ops::add(Cq, mul3(Ops::mul(two, b), px, py));
-  Cq = Ops::add(Cq, mul3(Ops::mul(two, c), px, pz));
-  Cq = Ops::add(Cq, Ops::mul(Ops::mul(two, d), px));
-  Cq = Ops::add(Cq, mul3(e, py, py));
-  Cq = Ops::add(Cq, mul3(Ops::mul(two, f), py, pz));
-  Cq = Ops::add(Cq, Ops::mul(Ops::mul(two, g), py));
-  Cq = Ops::add(Cq, mul3(h, pz, pz));
-  Cq = Ops::add(Cq, Ops::mul(Ops::mul(two, i), pz));
-  Cq = Ops::add(Cq, j);
-  return Quadratic<V>{Aq, Bq, Cq};
+// A, B and C of the listing, operation for operation. `Ops` supplies the
+// arithmetic: load(W) for a buffer word, constant(float) for a literal of
+// the listing, add and mul; its values may be floats (the model), any type
+// that carries a float with more (the error bounds replay this very code, so
+// the evaluation order exists once), or terms (solver/).
+template <typename Ops, typename W>
+inline auto quadratic(const W* q, const BasicRay<W>& ray) {
+  using V = decltype(Ops::load(ray.origin[0]));
+  const std::array<V, 3> p{Ops::load(ray.origin[0]), Ops::load(ray.origin[1]), Ops::load(ray.origin[2])};
+  const std::array<V, 3> d{Ops::load(ray.direction[0]), Ops::load(ray.direction[1]),
+                           Ops::load(ray.direction[2])};
+  const auto k = load_quadric<Ops>(q);
+  return Quadratic<V>{quadratic_a<Ops>(k, d), quadratic_b<Ops>(k, p, d), quadratic_c<Ops>(k, p)};
+}
+
+// disc = (B * B) - (4 * A * C)
+template <typename Ops, typename V>
+inline V discriminant(const Quadratic<V>& abc) {
+  const V four = Ops::from_int(4);
+  return Ops::sub(Ops::mul(abc.B, abc.B), Ops::mul(Ops::mul(four, abc.A), abc.C));
+}
+
+// t0 = (-B - ds) / (2*A); t1 = (-B + ds) / (2*A), -B a sign flip.
+template <typename V>
+struct Roots {
+  V t0, t1;
+};
+template <typename Ops, typename V>
+inline Roots<V> roots(const Quadratic<V>& abc, const V& ds) {
+  const V two_a = Ops::mul(Ops::from_int(2), abc.A);
+  const V minus_b = Ops::neg(abc.B);
+  return {Ops::div(Ops::sub(minus_b, ds), two_a), Ops::div(Ops::add(minus_b, ds), two_a)};
 }
 
 // The whole body for one quadric, on the values of `Ops` (the model's floats,
@@ -209,25 +261,19 @@ template <typename Ops, typename W, typename Record>
 inline auto quad_path(const W* q, const BasicRay<W>& ray, EpsCompare eps, Record&& record) {
   const auto abc = quadratic<Ops>(q, ray);
   using V = decltype(abc.A);
-  const V Aq = abc.A, Bq = abc.B, Cq = abc.C;
-  const V two = Ops::from_int(2);
-  const V four = Ops::from_int(4);
-  auto mul3 = [](const V& x, const V& y, const V& z) { return Ops::mul(Ops::mul(x, y), z); };
+  const V Aq = abc.A;
   const V zero = Ops::constant(0.0F);  // t_finals[MAX_QUAD] = { 0.0 }
 
   return Ops::choose(Ops::eq(Aq, Ops::from_int(0)), [&]() __attribute__((always_inline)) {
     return record(Ops::tag(Branch::kAZero), abc, zero, zero, zero, zero, zero);
   }, [&]() __attribute__((always_inline)) {
-    // disc = (B * B) - (4 * A * C)
-    const V disc = Ops::sub(Ops::mul(Bq, Bq), mul3(four, Aq, Cq));
+    const V disc = discriminant<Ops>(abc);
     return Ops::choose(Ops::lt(disc, Ops::from_int(0)), [&]() __attribute__((always_inline)) {
       return record(Ops::tag(Branch::kDiscNegative), abc, disc, zero, zero, zero, zero);
     }, [&]() __attribute__((always_inline)) {
       const V ds = Ops::sqrt(disc);
-      const V two_a = Ops::mul(two, Aq);
-      const V minus_b = Ops::neg(Bq);
-      const V t0 = Ops::div(Ops::sub(minus_b, ds), two_a);
-      const V t1 = Ops::div(Ops::add(minus_b, ds), two_a);
+      const Roots<V> r = roots<Ops>(abc, ds);
+      const V t0 = r.t0, t1 = r.t1;
       return Ops::choose(below_epsilon<Ops>(t1, eps), [&]() __attribute__((always_inline)) {
         return record(Ops::tag(Branch::kBehind), abc, disc, ds, t0, t1, zero);
       }, [&]() __attribute__((always_inline)) {
@@ -297,27 +343,42 @@ struct BasicHitPath {
   std::array<V, 3> normal;    // n_r * mod
 };
 
+// n_r = (buff[m0]*pox + buff[m1]*poy + buff[m2]*poz + buff[m3]), left to right:
+// half the gradient of quadric `q` at `p`.
 template <typename Ops, typename W, typename V>
-inline BasicHitPath<V> hit_path(const W* q, const BasicRay<W>& ray, const V& t_final,
-                                InvSqrtRead read, std::uint32_t beyond) {
-  using namespace layout;
+inline std::array<V, 3> half_gradient(const W* q, const std::array<V, 3>& p) {
   auto w = [&](std::size_t k) { return Ops::load(q[k]); };
+  std::array<V, 3> g{};
+  for (std::size_t r = 0; r < 3; ++r) {
+    const auto& m = layout::kGradientRows[r];
+    g[r] = Ops::add(Ops::add(Ops::add(Ops::mul(w(m[0]), p[0]), Ops::mul(w(m[1]), p[1])), Ops::mul(w(m[2]), p[2])),
+                    w(m[3]));
+  }
+  return g;
+}
+
+// The hit with the normalisation `inv_sqrt(norm2)` (returning a
+// BasicInvSqrtTrace<V>) supplied: the listing's calcInvSqRoot in hit_path
+// below; kernel variants (variants/) pass others.
+template <typename Ops, typename W, typename V, typename InvSqrt>
+inline BasicHitPath<V> hit_path_with(const W* q, const BasicRay<W>& ray, const V& t_final, InvSqrt&& inv_sqrt) {
   auto o = [&](std::size_t k) { return Ops::load(ray.origin[k]); };
   auto dir = [&](std::size_t k) { return Ops::load(ray.direction[k]); };
   BasicHitPath<V> h{};
   for (std::size_t k = 0; k < 3; ++k) h.point[k] = Ops::add(o(k), Ops::mul(t_final, dir(k)));
-  // n_r = (buff[m0]*pox + buff[m1]*poy + buff[m2]*poz + buff[m3]), left to right
-  for (std::size_t r = 0; r < 3; ++r) {
-    const auto& m = kGradientRows[r];
-    h.gradient[r] = Ops::add(Ops::add(Ops::add(Ops::mul(w(m[0]), h.point[0]), Ops::mul(w(m[1]), h.point[1])),
-                                      Ops::mul(w(m[2]), h.point[2])),
-                             w(m[3]));
-  }
+  h.gradient = half_gradient<Ops>(q, h.point);
   const auto& g = h.gradient;
   h.norm2 = Ops::add(Ops::add(Ops::mul(g[0], g[0]), Ops::mul(g[1], g[1])), Ops::mul(g[2], g[2]));
-  h.mod = inv_sqrt_traced<Ops>(h.norm2, read, beyond);
+  h.mod = inv_sqrt(h.norm2);
   for (std::size_t k = 0; k < 3; ++k) h.normal[k] = Ops::mul(g[k], h.mod.result);
   return h;
+}
+
+template <typename Ops, typename W, typename V>
+inline BasicHitPath<V> hit_path(const W* q, const BasicRay<W>& ray, const V& t_final,
+                                InvSqrtRead read, std::uint32_t beyond) {
+  return hit_path_with<Ops>(q, ray, t_final,
+                            [&](const V& n2) { return inv_sqrt_traced<Ops>(n2, read, beyond); });
 }
 
 template <typename A>
