@@ -18,6 +18,7 @@ struct ReportArgs {
   std::string summary;
   std::string out_dir;
   std::size_t worst = 10;
+  std::string variants;
 };
 
 int run_report(const ReportArgs& a) {
@@ -34,6 +35,7 @@ int run_report(const ReportArgs& a) {
     in.profile_summary = a.summary;
   }
   in.worst = a.worst;
+  in.variants = a.variants;
   const auto files = reports::write_report(in, a.out_dir);
   std::printf("quadcheck report: %s/index.html (and report.md, report.json, %zu plots)\n", a.out_dir.c_str(),
               files.size() - 4);
@@ -55,6 +57,8 @@ void register_report(CLI::App& app) {
   cmd->add_option("--summary", args->summary, "Optional campaign summary.json (word differences per profile)");
   cmd->add_option("--out-dir,-o", args->out_dir, "Folder to write")->required();
   cmd->add_option("--worst", args->worst, "Worst vectors to list")->capture_default_str();
+  cmd->add_option("--variants", args->variants,
+                  "A folder written by quadcheck variants --out-dir: its table and Pareto plots join the report");
   cmd->footer("Plots need python3 with matplotlib (Debian python3-matplotlib). Exit status 0 when written; "
               "2 on bad input (one line FILE:LINE: what) or a missing plotting library, with no report written.");
   cmd->callback([args] { run_job("report", [args] { return run_report(*args); }); });

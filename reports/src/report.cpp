@@ -396,6 +396,47 @@ std::vector<std::string> write_report(const ReportInputs& in, const std::string&
   if (in.judgements.empty()) throw qv::InputError(in.vectors, 0, "no judgement file given");
 
   // ---- Read everything (bad input throws here, before any output) ---------
+  json variants_table;
+  Table variants_rows;
+  std::vector<std::string> variants_plots;
+  if (!in.variants.empty()) {
+    const fs::path vj = fs::path(in.variants) / "variants.json";
+    std::ifstream f(vj);
+    if (!f) throw qv::InputError(vj.string(), 0, "no variants.json (quadcheck variants --out-dir)");
+    try {
+      variants_table = json::parse(f);
+    } catch (const json::exception& e) {
+      throw qv::InputError(vj.string(), 0, std::string("not JSON: ") + e.what());
+    }
+    if (!variants_table.is_object() || !variants_table.contains("rows") || !variants_table["rows"].is_array())
+      throw qv::InputError(vj.string(), 0, "not a table of quadcheck variants (no \"rows\" array)");
+    variants_rows = Table{{"variant", "set", "t bits", "point bits", "normal bits", "wrong hit %", "wrong index %", "ops/quad",
+             "ops/hit", "ns/test"},
+            {}};
+    try {
+      auto f3 = [](const json& b) {
+        return fmt(b.at("median").get<double>(), "%.2f") + " / " + fmt(b.at("p99").get<double>(), "%.2f") + " / " +
+               fmt(b.at("max").get<double>(), "%.2f");
+      };
+      auto ops = [](const json& c) {
+        return fmt(c.at("add").get<double>(), "%.0f") + "/" + fmt(c.at("mul").get<double>(), "%.0f") + "/" +
+               fmt(c.at("div").get<double>(), "%.0f") + "/" + fmt(c.at("sqrt").get<double>(), "%.0f") + "/" +
+               fmt(c.at("cmp").get<double>(), "%.0f");
+      };
+      for (const auto& r : variants_table["rows"])
+        variants_rows.rows.push_back({r.at("variant").get<std::string>(), r.at("set").get<std::string>(), f3(r.at("bits").at("t")),
+                          f3(r.at("bits").at("point")), f3(r.at("bits").at("normal")),
+                          fmt(100 * r.at("wrong_hit_rate").get<double>(), "%.3f"),
+                          fmt(100 * r.at("wrong_index_rate").get<double>(), "%.3f"), ops(r.at("ops_per_quad")),
+                          ops(r.at("ops_per_hit")),
+                          r.at("ns_per_test").is_null() ? std::string("-")
+                                                        : fmt(r.at("ns_per_test").get<double>(), "%.1f")});
+    } catch (const json::exception& e) {
+      throw qv::InputError((fs::path(in.variants) / "variants.json").string(), 0, std::string("bad row: ") + e.what());
+    }
+    for (const char* p : {"variants-time-vs-error.png", "variants-ops-vs-error.png"})
+      if (fs::exists(fs::path(in.variants) / p)) variants_plots.push_back(p);
+  }
   qv::VectorReader vectors(in.vectors);
   std::vector<std::unique_ptr<JudgementReader>> readers;
   std::vector<ProfileData> profiles;
@@ -741,6 +782,22 @@ std::vector<std::string> write_report(const ReportInputs& in, const std::string&
                         fmt(w.bits[2], "%.2f")});
     doc.table(t);
     for (const auto& w : worst) doc.code(w["command"].get<std::string>());
+  }
+
+  if (!variants_table.is_null()) {
+    doc.heading("Kernel variants: run time against error");
+    doc.para("From " + in.variants + " (quadcheck variants, docs/variants.md), profile " +
+             variants_table.value("profile", "") + ". Bits against the exact geometry on vectors where both hit the "
+             "same quadric (median / p99 / max); operators per quadric and per hit on the datapath "
+             "(add/mul/div/sqrt/cmp); ns per test from " + variants_table.value("bench_file", "") + ".");
+    doc.table(variants_rows);
+    for (const auto& p : variants_plots) {
+      fs::copy_file(fs::path(in.variants) / p, fs::path(out_dir) / p, fs::copy_options::overwrite_existing, ec);
+      if (ec) throw std::runtime_error(out_dir + "/" + p + ": cannot copy the plot: " + ec.message());
+      plots.push_back(p);
+      doc.image(p, p == std::string("variants-time-vs-error.png") ? "variants: time per test against t error (p99)"
+                                                                  : "variants: operators against t error (p99)");
+    }
   }
 
   const std::string title = "quadcheck report: " + fs::path(in.vectors).filename().string();

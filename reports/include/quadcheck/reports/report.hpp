@@ -22,6 +22,9 @@ struct ReportInputs {
   std::string quadcheck = "quadcheck";  // the command named in the reproducing lines
   std::size_t worst = 10;               // worst vectors listed
   std::size_t invsqrt_samples = 2048;   // inputs of the inverse square root's binade plot
+  // Optional: a folder written by `quadcheck variants --out-dir` (variants.json
+  // and its plots): the report shows its table and Pareto plots.
+  std::string variants;
 };
 
 // The inputs of a campaign folder: DIR/vectors.jsonl, DIR/judgements-P.jsonl

@@ -25,6 +25,9 @@ namespace quadcheck::variants {
 template <typename Base>
 struct FloatOps : Base {
   using Value = float;
+  // The same policy with the host's NaN encoding, for the per-quadric loop
+  // (whose NaN bits cannot reach the words: core::evaluate_with does the same).
+  using ValueOnly = FloatOps<typename Base::ValueOnly>;
   // 1/sqrt(x) correctly rounded to float: computed in double (sqrt and
   // division each rounded once to binary64), then rounded to float. Proven
   // correctly rounded on every positive float by tests/variants (exhaustive
@@ -36,6 +39,7 @@ struct FloatOps : Base {
 
 struct DoubleOps : core::ArithPolicy<core::Subnormals::kIeee, core::NanEncoding::kHost> {
   using Value = double;
+  using ValueOnly = DoubleOps;
   static double load(float x) { return x; }
   static constexpr double constant(float c) { return c; }
   static constexpr double from_int(int v) { return v; }
@@ -81,6 +85,7 @@ inline OpCounts& op_counts() {
 template <typename Base, bool kDatapath = false>
 struct CountOps : Base {
   using V = typename Base::Value;
+  using ValueOnly = CountOps<typename Base::ValueOnly, kDatapath>;
   static V add(const V& a, const V& b) { return ++op_counts().add, Base::add(a, b); }
   static V sub(const V& a, const V& b) { return ++op_counts().add, Base::sub(a, b); }
   static V mul(const V& a, const V& b) { return ++op_counts().mul, Base::mul(a, b); }

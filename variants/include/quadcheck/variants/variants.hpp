@@ -211,11 +211,14 @@ inline core::Output evaluate_on(const core::KernelInput& in, const Spec& s, cons
     return out;
   }
   if (in.num_quads < 0) out.status = core::Status::kCountNegative;
-  core::BasicNearest<V, int> best{-1, Ops::constant(core::kInitialTFinal)};
+  // The loop on the host's NaN encoding, as core::evaluate_with runs it
+  // without a trace: a NaN candidate is never selected.
+  using Loop = typename Ops::ValueOnly;
+  core::BasicNearest<V, int> best{-1, Loop::constant(core::kInitialTFinal)};
   for (std::size_t x = 0; x < n; ++x) {
-    const V tx = candidate<Ops>(in.coeffs.data() + x * kCoeffsPerQuad, in.ray, s, prof.eps,
-                                hoisted ? hoisted + x : nullptr);
-    core::nearest_step<Ops>(best, tx, static_cast<int>(x));
+    const V tx = candidate<Loop>(in.coeffs.data() + x * kCoeffsPerQuad, in.ray, s, prof.eps,
+                                 hoisted ? hoisted + x : nullptr);
+    core::nearest_step<Loop>(best, tx, static_cast<int>(x));
   }
   if (best.index >= 0) {
     const float* q = in.coeffs.data() + static_cast<std::size_t>(best.index) * kCoeffsPerQuad;
@@ -277,7 +280,8 @@ inline void evaluate_many_on(std::span<const core::KernelInput> in, const Spec& 
     }
     if (i == 0 || !same_scene(in[i], in[i - 1])) {
       const std::size_t n = in[i].num_quads > 0 ? static_cast<std::size_t>(in[i].num_quads) : 0;
-      h = hoist_scene<Ops>(in[i].coeffs, std::min<std::size_t>(n, core::layout::kMaxQuads), in[i].ray.origin);
+      h = hoist_scene<typename Ops::ValueOnly>(in[i].coeffs, std::min<std::size_t>(n, core::layout::kMaxQuads),
+                                               in[i].ray.origin);
     }
     out[i] = evaluate_on<Ops>(in[i], s, prof, h.empty() ? nullptr : h.data());
   }
@@ -287,7 +291,8 @@ inline core::Output evaluate(const core::KernelInput& in, const Spec& s, const c
   return with_ops(s, prof, [&]<typename Ops>() {
     if (!s.hoist) return evaluate_on<Ops>(in, s, prof);
     const std::size_t n = in.num_quads > 0 ? static_cast<std::size_t>(in.num_quads) : 0;
-    const auto h = hoist_scene<Ops>(in.coeffs, std::min<std::size_t>(n, core::layout::kMaxQuads), in.ray.origin);
+    const auto h = hoist_scene<typename Ops::ValueOnly>(in.coeffs, std::min<std::size_t>(n, core::layout::kMaxQuads),
+                                                         in.ray.origin);
     return evaluate_on<Ops>(in, s, prof, h.empty() ? nullptr : h.data());
   });
 }
