@@ -17,6 +17,7 @@
 
 #include "quadcheck/core/kernel.hpp"
 #include "quadcheck/gate/candidates.hpp"
+#include "quadcheck/gate/order.hpp"
 #include "quadcheck/vectors/generate.hpp"
 #include "quadcheck/vectors/io.hpp"
 #include "quadcheck/vectors/random.hpp"
@@ -636,49 +637,9 @@ void section_sub_fields(Builder& b) {
 
 // ---- Order sensitivity -------------------------------------------------------------
 //
-// The listing's sums and products run left to right, one rounding each. Two
-// other evaluations of the same expressions: fused (every add with a product
-// operand contracted into one fmaf, as -ffp-contract=fast would) and
-// reassociated (each sum of A, B, C added right to left). A, B and C replay
-// the model's own template (core::quadratic) with these arithmetics; disc,
-// the hit point, the gradient and norm^2 are recomputed from the model's
-// traced operands. A probe is kept when a variant's value differs from the
-// model's, up to 3 per value and variant.
-
-struct Fused {
-  float v, fa, fb;
-  bool product;
-};
-struct FusedOps {
-  static Fused load(float x) { return {x, 0, 0, false}; }
-  static Fused constant(float c) { return {c, 0, 0, false}; }
-  static Fused mul(const Fused& a, const Fused& b) { return {a.v * b.v, a.v, b.v, true}; }
-  static Fused add(const Fused& a, const Fused& b) {
-    if (b.product) return {std::fmaf(b.fa, b.fb, a.v), 0, 0, false};
-    if (a.product) return {std::fmaf(a.fa, a.fb, b.v), 0, 0, false};
-    return {a.v + b.v, 0, 0, false};
-  }
-};
-
-struct Terms {
-  float v;
-  std::vector<float> terms;  // the summands of the top-level sum, left to right
-};
-struct TermOps {
-  static Terms load(float x) { return {x, {x}}; }
-  static Terms constant(float c) { return {c, {c}}; }
-  static Terms mul(const Terms& a, const Terms& b) { return {a.v * b.v, {a.v * b.v}}; }
-  static Terms add(const Terms& a, const Terms& b) {
-    Terms r{a.v + b.v, a.terms};
-    r.terms.insert(r.terms.end(), b.terms.begin(), b.terms.end());
-    return r;
-  }
-  static float right_to_left(const Terms& t) {
-    float acc = t.terms.back();
-    for (std::size_t k = t.terms.size() - 1; k-- > 0;) acc = t.terms[k] + acc;
-    return acc;
-  }
-};
+// Random probes and the order variants of their values (order.hpp): a probe
+// is kept when running the model with a variant's value in place changes an
+// output word or the status, up to 3 per variant name.
 
 Vector random_general(qv::Rng& rng) {
   const qv::QuadricKind kinds[] = {qv::QuadricKind::kEllipsoidRotated, qv::QuadricKind::kHyperboloidOneSheet,
@@ -697,10 +658,17 @@ Vector random_general(qv::Rng& rng) {
 }
 
 // The listing multiplies by the int 2 first: (2 * b) * px * py. With b near
-// FLT_MAX that product overflows, where 2 * (b * (px * py)) would not: a
+// FLT_MAX that product overflows, where 2 * ((b * px) * py) would not: a
 // unit sphere hit at t = 4 and 6 (A = 1, B = -10, C = 24) that the
 // listing's order turns into a miss (C or A infinite). The ray makes the
-// coefficient's other terms in A, B and C exactly 0.
+// coefficient's other terms in A, B and C exactly 0. Kept when the model
+// with the 2 applied last (order.hpp: A_product, C_product) gives other words.
+bool product_variant_changes_output(const Vector& v, const std::string& name) {
+  for (const auto& x : order_variants(v))
+    if (x.name == name) return changes_output(v, x);
+  return false;
+}
+
 void section_order_overflow(Builder& b) {
   using namespace core::layout;
   const float big = 3e38F, tiny = 1e-19F, tiny2 = 1e-38F;
@@ -722,7 +690,8 @@ void section_order_overflow(Builder& b) {
     Vector v = make(c.ray, {q});
     const float other = c.coef == kD || c.coef == kG || c.coef == kI ? tiny2 : tiny * tiny;
     const bool overflows = std::isinf(2.0F * big) && std::isfinite(2.0F * (big * other));
-    b.add("order", std::string("overflow_") + c.name, v, overflows && !run(v).hit());
+    b.add("order", std::string("overflow_") + c.name, v,
+          overflows && !run(v).hit() && product_variant_changes_output(v, "C_product"));
   }
   {  // A: (2 * b) * dx * dy with dx * dy = 1e-38
     Coeffs q{};
@@ -730,48 +699,19 @@ void section_order_overflow(Builder& b) {
     q[kJ] = -22.0F;  // C = 3
     q[kB] = big;
     Vector v = make(ray_of(0, 0, -5, tiny, tiny, 1), {q});
-    b.add("order", "overflow_A_2bdxdy", v, !run(v).hit());
+    b.add("order", "overflow_A_2bdxdy", v, !run(v).hit() && product_variant_changes_output(v, "A_product"));
   }
 }
 
 void section_order(Builder& b) {
   std::map<std::string, int> have;
   int n = 0;
-  auto keep = [&](const Vector& v, const std::string& what, float variant, float model) {
-    if (bits(variant) == bits(model) || core::is_nan(model) || have[what] >= 3) return;
-    ++have[what];
-    b.add("order", what + "_" + std::to_string(n++), v, bits(variant) != bits(model));
-  };
   for (int tries = 0; tries < 4000; ++tries) {
     const Vector v = random_general(b.rng());
-    const auto t = trace_of(v);
-    const core::QuadTrace& q = t.quads[0];
-    const float* c = v.quads[0].data();
-    const auto fused = core::quadratic<FusedOps>(c, v.ray);
-    const auto terms = core::quadratic<TermOps>(c, v.ray);
-    keep(v, "A_fused", fused.A.v, q.A);
-    keep(v, "B_fused", fused.B.v, q.B);
-    keep(v, "C_fused", fused.C.v, q.C);
-    keep(v, "A_reassociated", TermOps::right_to_left(terms.A), q.A);
-    keep(v, "C_reassociated", TermOps::right_to_left(terms.C), q.C);
-    if (q.branch == core::Branch::kAZero) continue;
-    keep(v, "disc_fused", std::fmaf(q.B, q.B, -((4.0F * q.A) * q.C)), q.disc);
-    keep(v, "disc_reassociated", q.B * q.B - 4.0F * (q.A * q.C), q.disc);
-    if (t.index != 0) continue;
-    const float* o = v.ray.origin.data();
-    const float* d = v.ray.direction.data();
-    for (std::size_t k = 0; k < 3; ++k) keep(v, "point_fused", std::fmaf(t.t_final, d[k], o[k]), t.point[k]);
-    const auto& p = t.point;
-    for (std::size_t r = 0; r < 3; ++r) {
-      const auto& m = core::layout::kGradientRows[r];
-      const float fusedg = std::fmaf(c[m[2]], p[2], std::fmaf(c[m[1]], p[1], c[m[0]] * p[0])) + c[m[3]];
-      const float reassoc = c[m[0]] * p[0] + (c[m[1]] * p[1] + (c[m[2]] * p[2] + c[m[3]]));
-      keep(v, "gradient_fused", fusedg, t.gradient[r]);
-      keep(v, "gradient_reassociated", reassoc, t.gradient[r]);
+    for (const auto& x : order_variants(v)) {
+      if (core::is_nan(x.model) || have[x.name] >= 3) continue;
+      if (b.add("order", x.name + "_" + std::to_string(n), v, changes_output(v, x))) ++have[x.name], ++n;
     }
-    const auto& g = t.gradient;
-    keep(v, "norm2_fused", std::fmaf(g[2], g[2], std::fmaf(g[1], g[1], g[0] * g[0])), t.norm2);
-    keep(v, "norm2_reassociated", g[0] * g[0] + (g[1] * g[1] + g[2] * g[2]), t.norm2);
   }
 }
 

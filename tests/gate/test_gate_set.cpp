@@ -10,6 +10,7 @@
 #include "quadcheck/core/kernel.hpp"
 #include "quadcheck/gate/candidates.hpp"
 #include "quadcheck/gate/gate_set.hpp"
+#include "quadcheck/gate/order.hpp"
 #include "quadcheck/vectors/io.hpp"
 
 namespace qg = quadcheck::gate;
@@ -190,4 +191,60 @@ TEST(GateSet, DecisionsAtTheirBoundaries) {
   }
   EXPECT_GE(first_wins, 2);
   EXPECT_GE(second_wins, 2);
+}
+
+// Each order vector is kept for one variant (gate/order/<variant>_<n>, or
+// overflow_<A|C>_... for the int 2 multiplied last): the model run with that
+// variant's value in place gives another status or output word. Every
+// variant of A, B, C, disc, the point, the gradient and |n|^2 has a vector,
+// except two no input shows: disc as B*B - 4*(A*C) (multiplying by 4 is
+// exact in range), and A with the 2 last (2*b overflowing in A overflows in
+// C too, and C's (2*b)*px*py is then inf or NaN: a miss either way).
+TEST(GateSet, OrderVectorsChangeAnOutputWordUnderTheirVariant) {
+  const auto vs = with_purpose("order");
+  ASSERT_FALSE(vs.empty());
+  std::map<std::string, int> per_name;
+  for (const auto* v : vs) {
+    const std::string detail = v->id.substr(std::string("gate/order/").size());
+    const bool overflow = detail.rfind("overflow_", 0) == 0;
+    const std::string name = overflow ? detail.substr(9, 1) + "_product" : detail.substr(0, detail.rfind('_'));
+    bool changes = false;
+    for (const auto& x : qg::order_variants(*v)) changes = changes || (x.name == name && qg::changes_output(*v, x));
+    EXPECT_TRUE(changes) << v->id;
+    ++per_name[name];
+  }
+  for (const char* n : {"A_fused", "B_fused", "C_fused", "A_reassociated", "C_reassociated", "C_product",
+                        "disc_fused", "point_fused", "gradient_fused", "gradient_reassociated",
+                        "norm2_fused", "norm2_reassociated"})
+    EXPECT_GE(per_name[n], 1) << n;
+}
+
+// The replaced value is the one named: a hit point coordinate is an output
+// word itself, so replacing it shows up there and in no other t, point or
+// index word; a value
+// replaced by the model's own gives the model's output; a vector without
+// exactly one quadric is refused.
+TEST(GateSet, EvaluateReplacingReplacesTheNamedValue) {
+  int points = 0, others = 0;
+  for (const auto* v : with_purpose("order"))
+    for (auto x : qg::order_variants(*v)) {
+      const core::Output model = core::evaluate(v->input());
+      if (x.site == qg::OrderSite::kPoint) {
+        const core::Output o = qg::evaluate_replacing(*v, x);
+        for (std::size_t k : {0, 1, 2, 3, 7})  // t, the point, the index (the normal follows the point)
+          EXPECT_EQ(bits(o.words[k]), k == 1 + x.component ? bits(x.value) : bits(model.words[k])) << v->id << " " << k;
+        ++points;
+      }
+      x.value = x.model;
+      EXPECT_TRUE(same(qg::evaluate_replacing(*v, x), model)) << v->id << " " << x.name;
+      ++others;
+    }
+  EXPECT_GT(points, 0);
+  EXPECT_GT(others, points);
+  qv::Vector two = *with_purpose("order")[0];
+  two.quads.push_back(two.quads[0]);
+  two.num_quads = 2;
+  const qg::OrderVariant a{"A_fused", qg::OrderSite::kA, 0, 0, 0};
+  EXPECT_THROW(qg::evaluate_replacing(two, a), std::logic_error);
+  EXPECT_TRUE(qg::order_variants(two).empty());
 }

@@ -7,7 +7,7 @@
 //   a_zero, disc_zero, eps_t0, eps_t1, cap     each decision at its boundary, +-1 float
 //   sep_nan, sep_sub (and eps_t1, a_zero, ...)  platform options told apart
 //   word_ray, word_coef, word_out              every input word observably used
-//   order                                      a fused or reassociated evaluation changes a value
+//   order                                      a fused or reassociated value changes an output word (order.hpp)
 //   hard                                       hard cases of the existing families
 // Every vector is replayed through the model before it is kept: a vector
 // that does not discriminate what its purpose claims is dropped (counted).
