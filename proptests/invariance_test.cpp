@@ -78,21 +78,72 @@ QC_PROP(GeometricTruth, InvariantUnderExactGeneralScaling, 2000, ()) {
   assert_normal_scaled(a, b, f < 0);
 }
 
+namespace {
+
+// The k (within -100..100) for which v's coefficients times 2^k keep what
+// the guard below asks: every input word in [2^-40, 2^40] (inputs_moderate)
+// and every traced value in [2^-60, 2^60] or 0 (both_in_normal_range). Under
+// the scaling A, B, C, sqrt(disc) and the gradient scale by 2^k, disc and
+// |n|^2 by 4^k, the roots, t, the point and the output words not at all.
+// Empty (lo > hi) when no k fits.
+std::pair<int, int> moderate_scalings(const qv::Vector& v, const core::Trace& t, const core::Output& o) {
+  int lo = -100, hi = 100;
+  // |x| * 2^(s k) within [2^emin, 2^emax], for |x| in [2^e, 2^(e+1)).
+  auto fit = [&](float x, int s, int emin, int emax) {
+    if (x == 0) return;
+    if (!std::isfinite(x)) {
+      lo = 1, hi = 0;
+      return;
+    }
+    const int e = std::ilogb(x);
+    if (s == 0) {
+      if (e < emin || e + 1 > emax) lo = 1, hi = 0;
+      return;
+    }
+    lo = std::max(lo, static_cast<int>(std::ceil(static_cast<double>(emin - e) / s)));
+    hi = std::min(hi, static_cast<int>(std::floor(static_cast<double>(emax - e - 1) / s)));
+  };
+  for (float x : v.ray.origin) fit(x, 0, -40, 40);
+  for (float x : v.ray.direction) fit(x, 0, -40, 40);
+  for (const auto& q : v.quads)
+    for (float x : q) fit(x, 1, -40, 40);
+  for (std::size_t x = 0; x < static_cast<std::size_t>(t.evaluated); ++x) {
+    const auto& q = t.quads[x];
+    for (float y : {q.A, q.B, q.C, q.ds}) fit(y, 1, -60, 60);
+    fit(q.disc, 2, -60, 60);
+    fit(q.t0, 0, -60, 60);
+    fit(q.t1, 0, -60, 60);
+  }
+  if (t.index >= 0) {
+    for (std::size_t k = 0; k < 3; ++k) fit(t.point[k], 0, -60, 60), fit(t.gradient[k], 1, -60, 60);
+    fit(t.norm2, 2, -60, 60);
+    for (std::size_t k = 0; k < 8; ++k) fit(o.words[k], 0, -60, 60);
+  }
+  return {lo, hi};
+}
+
+}  // namespace
+
 // The kernel: bit-exact invariant under positive power-of-two factors as long
 // as no intermediate of either run leaves the normal range (every rounding
 // then commutes with the scaling, and the inverse square root's bit trick
-// shifts its exponent by exactly -k for norm2 scaled by 4^k).
-QC_PROP(KernelModel, InvariantUnderPositivePowerOfTwoScaling, 3000, ()) {
+// shifts its exponent by exactly -k for norm2 scaled by 4^k). The factor is
+// drawn from the range where the guard holds (moderate_scalings), so nearly
+// every case asserts; a case where the guard fails anyway is discarded.
+// Unguarded: any k in -100..100, always asserted.
+QC_PROP_PRE(KernelModel, InvariantUnderPositivePowerOfTwoScaling, 3000, 1, ()) {
   const qv::Vector v = *gen_finite_vector();
-  const int k = *rc::gen::inRange(-100, 101);
+  core::Trace ta, tb;
+  const core::Output a = run(v, &ta);
+  auto [lo, hi] = unguarded() ? std::pair<int, int>{-100, 100} : moderate_scalings(v, ta, a);
+  RC_PRE(lo <= hi);
+  const int k = *rc::gen::inRange(lo, hi + 1);
   qv::Vector w = v;
   RC_PRE(scale_coefficients_exactly(w, std::ldexp(1.0, k)));
-  core::Trace ta, tb;
-  const core::Output a = run(v, &ta), b = run(w, &tb);
+  const core::Output b = run(w, &tb);
   RC_LOG() << "k=" << k << "\noriginal " << words_hex(a.words) << "\nscaled   " << words_hex(b.words) << "\n";
   const bool guard = both_in_normal_range(ta, a, tb, b) && inputs_moderate(v) && inputs_moderate(w);
-  RC_CLASSIFY(!guard, "an intermediate left the normal range");
-  if (!guard && !unguarded()) return;
+  RC_PRE(guard || unguarded());
   for (std::size_t c = 0; c < 8; ++c) RC_ASSERT(core::bits(a.words[c]) == core::bits(b.words[c]));
 }
 
@@ -249,22 +300,34 @@ QC_PROP(GeometricTruth, InvariantUnderTranslation, 2000, ()) {
   }
 }
 
-// The kernel is not translation-invariant (B and C are rounded differently);
-// asserting it is how the search finds the regression vector in
-// regressions_test.cpp. Guarded: only reports, unless unguarded.
-QC_PROP(KernelModel, TranslationChangesOnlyByRounding, 2000, ()) {
+// The kernel is not translation-invariant: B and C are rounded differently
+// (QUADCHECK_PROP_UNGUARDED=1 asserts that t never changes, which is how the
+// search finds the regression vector in regressions_test.cpp). What holds:
+// translating ray and quadric together leaves the polynomial in t the same,
+// so wherever the kernel's A, B and C of every quadric come out bit-identical
+// in both runs, t and the index do too (everything after A, B, C depends on
+// them and the epsilon only). The small-integer vectors make A, B and C exact
+// in nearly every case; the others are discarded.
+QC_PROP_PRE(KernelModel, TranslationChangesOnlyByRounding, 2000, 1, ()) {
   const qv::Vector v = *gen_int_vector(2);
   const auto tv = *rc::gen::container<std::vector<int>>(3, rc::gen::inRange(-8, 9));
   qv::Vector w = v;
   RC_PRE(translate_exactly(w, {tv[0], tv[1], tv[2]}));
-  const core::Output a = run(v), b = run(w);
+  core::Trace ta, tb;
+  const core::Output a = run(v, &ta), b = run(w, &tb);
   RC_LOG() << "translated: " << qv::format_vector_line(w) << "\noriginal " << words_hex(a.words)
            << "\ntranslated " << words_hex(b.words) << "\n";
   const bool same_t = core::bits(a.words[0]) == core::bits(b.words[0]);
-  RC_CLASSIFY(!same_t, "kernel t changed");
   if (unguarded()) RC_ASSERT(same_t);
-  // Always: the hit/miss decision agrees unless a decision is near a threshold
-  // (that is judged, not asserted, here).
+  bool same_abc = ta.evaluated == tb.evaluated;
+  for (std::size_t x = 0; same_abc && x < static_cast<std::size_t>(ta.evaluated); ++x) {
+    const auto &p = ta.quads[x], &q = tb.quads[x];
+    same_abc = core::bits(p.A) == core::bits(q.A) && core::bits(p.B) == core::bits(q.B) &&
+               core::bits(p.C) == core::bits(q.C);
+  }
+  RC_PRE(same_abc);
+  RC_ASSERT(same_t);
+  RC_ASSERT(ta.index == tb.index);
 }
 
 // ---- Scaling the direction by a power of two -----------------------------------
@@ -293,7 +356,7 @@ bool same_root_signs(const qo::Analysis& a, const qo::Analysis& b) {
 // t scales as 1/s exactly, point/normal/index unchanged - for every quadric
 // whose roots stay on the same side of eps (roots in the window between eps
 // and s*eps change sides: the epsilon is part of the truth).
-QC_PROP(GeometricTruth, DirectionScalingScalesTByInverse, 3000, ()) {
+QC_PROP_PRE(GeometricTruth, DirectionScalingScalesTByInverse, 3000, 1, ()) {
   const qv::Vector v = *gen_finite_vector();
   const int k = *rc::gen::inRange(-20, 21);
   const double s = std::ldexp(1.0, k);
@@ -303,9 +366,7 @@ QC_PROP(GeometricTruth, DirectionScalingScalesTByInverse, 3000, ()) {
   log_ref("original", a.geometric);
   log_ref("scaled", b.geometric);
   RC_PRE(a.domain == qo::Domain::kOk);
-  const bool window = !same_root_signs(a, b);
-  RC_CLASSIFY(window, "a root crossed eps");
-  if (window) return;
+  RC_PRE(same_root_signs(a, b));  // no root crossed eps (rare: see the test's output)
   const auto &x = a.geometric, &y = b.geometric;
   RC_ASSERT(x.index == y.index);
   if (x.index < 0) return;
@@ -319,7 +380,7 @@ QC_PROP(GeometricTruth, DirectionScalingScalesTByInverse, 3000, ()) {
 // absolute thresholds changes (branches equal; each candidate on the same side
 // of the cap 1000000.125). Both thresholds are not scale-free, so direction
 // scaling breaks the kernel exactly there (regressions_test.cpp).
-QC_PROP(KernelModel, DirectionScalingAwayFromThresholds, 3000, ()) {
+QC_PROP_PRE(KernelModel, DirectionScalingAwayFromThresholds, 3000, 1, ()) {
   const qv::Vector v = *gen_finite_vector();
   const int k = *rc::gen::inRange(-30, 31);
   const double s = std::ldexp(1.0, k);
@@ -334,8 +395,7 @@ QC_PROP(KernelModel, DirectionScalingAwayFromThresholds, 3000, ()) {
     if (p.branch != q.branch) guard = false;
     if ((p.t_final < core::kInitialTFinal) != (q.t_final < core::kInitialTFinal)) guard = false;
   }
-  RC_CLASSIFY(!guard, "threshold or range");
-  if (!guard && !unguarded()) return;
+  RC_PRE(guard || unguarded());
   RC_ASSERT(ta.index == tb.index);
   if (ta.index < 0) return;
   RC_ASSERT(core::bits(static_cast<float>(static_cast<double>(a.words[0]) / s)) == core::bits(b.words[0]));

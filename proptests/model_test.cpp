@@ -28,7 +28,7 @@ rc::Gen<Scaled> gen_gradient_scaled() {
   return rc::gen::exec([] {
     Scaled s;
     s.v = *gen_family_vector({qv::RayKind::kGrazing, qv::RayKind::kCamera, qv::RayKind::kEpsilon}, 2);
-    s.k = *rc::gen::inRange(-90, 91);
+    s.k = *rc::gen::inRange(-60, 61);  // |n|^2 ~ 4^k normal (outside: NormalLengthOutsideTheRange)
     const int m = s.k > 40 ? 16 : s.k < -40 ? -10 : 0;
     const double f = std::ldexp(1.0, s.k);
     for (auto& q : s.v.quads)
@@ -47,7 +47,7 @@ double length(const core::Words8& w) {
 
 // For |n|^2 (the float the kernel passes to calcInvSqRoot) normal and finite,
 // |normal| - 1 is within the inverse square root's exhaustive error range.
-QC_PROP(KernelModel, NormalLengthWithinInvSqrtError, 5000, ()) {
+QC_PROP_PRE(KernelModel, NormalLengthWithinInvSqrtError, 5000, 1, ()) {
   const Scaled s = *gen_gradient_scaled();
   core::Trace tr;
   const core::Output o = run(s.v, &tr);
@@ -56,9 +56,7 @@ QC_PROP(KernelModel, NormalLengthWithinInvSqrtError, 5000, ()) {
   const double len = length(o.words);
   RC_LOG() << "k=" << s.k << " norm2=" << hex(n2) << " normal " << words_hex(o.words) << " |n|-1=" << std::hexfloat
            << len - 1 << "\n";
-  const bool in_range = std::isfinite(n2) && n2 >= 0x1p-126F;
-  RC_CLASSIFY(!in_range, "norm2 outside the normal range");
-  if (!in_range) return;
+  RC_PRE(std::isfinite(n2) && n2 >= 0x1p-126F);
   RC_ASSERT(len - 1 >= kInvSqrtLow - kSlack);
   RC_ASSERT(len - 1 <= kInvSqrtHigh + kSlack);
 }

@@ -64,8 +64,13 @@ inline bool unguarded() {
   return s && std::strcmp(s, "1") == 0;
 }
 
+// Runs the property until `cases` cases pass. A case that fails an RC_PRE
+// is discarded and does not count; RapidCheck gives up, and the test fails,
+// once the discards exceed max_discard_ratio times `cases`: at least
+// 1 / (1 + max_discard_ratio) of the generated cases reach the assertions.
+// The share that did is printed ("N cases passed, D discarded").
 template <typename Fn>
-void run_property(Fn&& fn, int cases) {
+void run_property(Fn&& fn, int cases, int max_discard_ratio = 10) {
   using namespace rc::detail;
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   TestMetadata md;
@@ -76,14 +81,19 @@ void run_property(Fn&& fn, int cases) {
   const char* env = std::getenv("RC_PARAMS");
   if (!(env && std::strstr(env, "max_success")))
     params.maxSuccess = std::max(1, static_cast<int>(std::lround(cases * scale_factor())));
+  params.maxDiscardRatio = max_discard_ratio;
   TestListenerAdapter listener;
-  const TestResult result = checkTestable(std::forward<Fn>(fn), md, params, listener, cfg.reproduce);
+  long calls = 0;  // every generated case, discarded or not (no shrinking on success)
+  const TestResult result = checkTestable([&]() { ++calls; fn(); }, md, params, listener, cfg.reproduce);
   std::ostringstream ss;
   printResultMessage(result, ss);
   if (result.template is<SuccessResult>()) {
     const int n = result.template get<SuccessResult>().numSuccess;
     ::testing::Test::RecordProperty("cases", n);
-    std::printf("%s: %d cases passed\n", md.id.c_str(), n);
+    const long discarded = calls - n;
+    ::testing::Test::RecordProperty("discarded", static_cast<int>(discarded));
+    std::printf("%s: %d cases passed, %ld discarded (%.1f%% reached the assertions)\n", md.id.c_str(), n, discarded,
+                100.0 * n / static_cast<double>(std::max(1L, calls)));
     // The RC_TAG / RC_CLASSIFY distribution, most frequent first.
     const auto& dist = result.template get<SuccessResult>().distribution;
     std::vector<std::pair<int, std::string>> rows;
@@ -108,6 +118,15 @@ void run_property(Fn&& fn, int cases) {
 #define QC_PROP(Suite, Name, Cases, ArgList)                                              \
   void qc_prop_##Suite##_##Name ArgList;                                                  \
   TEST(Suite, Name) { ::quadcheck::proptest::run_property(&qc_prop_##Suite##_##Name, Cases); } \
+  void qc_prop_##Suite##_##Name ArgList
+
+// The same with a stricter bound on discards (RC_PRE): the property fails
+// unless at least 1 / (1 + MaxDiscardRatio) of its cases reach the assertions.
+#define QC_PROP_PRE(Suite, Name, Cases, MaxDiscardRatio, ArgList)                                           \
+  void qc_prop_##Suite##_##Name ArgList;                                                                   \
+  TEST(Suite, Name) {                                                                                      \
+    ::quadcheck::proptest::run_property(&qc_prop_##Suite##_##Name, Cases, MaxDiscardRatio);                \
+  }                                                                                                        \
   void qc_prop_##Suite##_##Name ArgList
 
 // ---- Exact values in logs ------------------------------------------------------
