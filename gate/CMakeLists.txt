@@ -12,7 +12,7 @@ target_link_libraries(quadcheck_gate PUBLIC quadcheck::core quadcheck::vectors q
 
 # The gate's mutation run (gate/mutation/mutate.py, docs/gate.md): every
 # mutant of the listing built as the host test bench, run on the gate set and
-# judged by `quadcheck gate`. About 40 minutes on 2 busy cores: labels
+# judged by `quadcheck gate`. About 26 minutes on 2 busy cores: labels
 # mutation and nightly (scripts/test.sh skips nightly).
 if(QUADCHECK_BUILD_TESTS)
   find_package(Python3 COMPONENTS Interpreter)
