@@ -1,6 +1,6 @@
 # tests/variants - kernel variants: the listing variant is the core, the double
 # variant agrees with the oracle, operator counts against a hand count.
-quadcheck_add_test(NAME test_variants SOURCES variants_test.cpp LIBS quadcheck::variants LABELS unit)
+quadcheck_add_test(NAME test_variants SOURCES variants_test.cpp LIBS quadcheck::variants quadcheck::gate LABELS unit)
 # The command end to end (bench file, table, plots, report) and its bad input.
 if(QUADCHECK_BUILD_BENCH)
   add_test(NAME variants_cli

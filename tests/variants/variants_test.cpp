@@ -7,6 +7,7 @@
 #include <string>
 
 #include "quadcheck/core/kernel.hpp"
+#include "quadcheck/gate/gate_set.hpp"
 #include "quadcheck/oracle/oracle.hpp"
 #include "quadcheck/variants/table.hpp"
 #include "quadcheck/variants/variants.hpp"
@@ -37,13 +38,14 @@ std::vector<qv::VectorSet> sets() {
   s.push_back(qv::default_set());
   for (const char* f : {"cancellation", "a_near_zero", "random_bits", "subnormal", "roots_near_eps"})
     s.push_back(qv::stress_set(f, 300, 7));
+  s.push_back(qv::VectorSet{"gate", quadcheck::gate::make_gate_set(1).vectors});  // each vector tells one thing apart
   return s;
 }
 
 }  // namespace
 
 // The listing variant is the core, word for word, under every preset, one call
-// at a time and through evaluate_many.
+// at a time and through evaluate_many (default set, gate set, stress families).
 TEST(Variants, ListingIsTheCoreBitForBit) {
   const auto all = sets();
   for (const char* preset : {"intended", "csim-lp64", "lp64-odd", "hw-ftz", "hw-ftz-float-eps"}) {
