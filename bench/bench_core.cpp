@@ -5,12 +5,15 @@
 //  BM_Scalar50/<profile>: one 20x20 camera image against a 50-quadric scene,
 //    reported as ray-quadric tests per second ("tests/s").
 //  BM_Batch50/<profile>: the same image on the batch core (core/batch.hpp),
-//    C hoisted for the camera's one origin; BM_Batch50NoHoist without it;
+//    C hoisted for the camera's one origin and quadrics skipped by the
+//    certified bound (core/skip.hpp); BM_Batch50NoSkip hoisted, not
+//    skipping; BM_Batch50NoHoist neither;
 //    BM_BatchStaged50: every ray as a call with quadrics of its own (the
 //    path of vector files whose calls do not share a scene).
 //  BM_Table1/<quads>: the paper's Table 1 workload (a 20x20 image over 1..500
 //    quadrics, batches of 50 as the paper's host drives the board) on the
-//    batch core, with the paper's FPGA and Python figures beside it.
+//    batch core, with the paper's FPGA and Python figures beside it;
+//    BM_Table1/<row>/0 the same without skipping.
 //  BM_Image/<quads>: one 20x20 image over 1..500 quadrics in batches of 50,
 //    as the paper's Python host drives the board (Table 1, "Per-Image").
 #include <benchmark/benchmark.h>
@@ -112,7 +115,8 @@ void BM_Listing50(benchmark::State& state) {
 }
 BENCHMARK(BM_Listing50);
 
-void batch50(benchmark::State& state, const char* profile_name, bool hoist, bool ftz_flags = true) {
+void batch50(benchmark::State& state, const char* profile_name, bool hoist, bool ftz_flags = true,
+             bool skip = true) {
   const qc::Profile prof = *qc::find_preset(profile_name);
   const auto coeffs = scene(50, 1);
   const auto rays = camera(20, 20);
@@ -120,7 +124,7 @@ void batch50(benchmark::State& state, const char* profile_name, bool hoist, bool
   std::uint64_t hits = 0;
   qc::BatchStats st;
   for (auto _ : state) {
-    qc::evaluate_rays({}, 50, coeffs, rays, prof, out, qc::BatchOptions{hoist, ftz_flags}, &st);
+    qc::evaluate_rays({}, 50, coeffs, rays, prof, out, qc::BatchOptions{hoist, ftz_flags, skip}, &st);
     for (const auto& o : out) hits += o.hit();
     benchmark::DoNotOptimize(out.data());
   }
@@ -129,6 +133,8 @@ void batch50(benchmark::State& state, const char* profile_name, bool hoist, bool
   state.counters["hit_frac"] =
       static_cast<double>(hits) / (static_cast<double>(state.iterations()) * static_cast<double>(rays.size()));
   state.counters["hoisted"] = st.tests ? static_cast<double>(st.hoisted) / static_cast<double>(st.tests) : 0.0;
+  // share of the ray-quadric tests the certified bound left out (core/skip.hpp)
+  state.counters["skipped"] = st.tests ? static_cast<double>(st.skipped) / static_cast<double>(st.tests) : 0.0;
   // share of rays that ran the flushing code (FTZ profiles)
   state.counters["flushed"] = static_cast<double>(st.flushed) /
                               (static_cast<double>(state.iterations()) * static_cast<double>(rays.size()));
@@ -138,12 +144,42 @@ void BM_Batch50(benchmark::State& state, const char* profile_name) { batch50(sta
 BENCHMARK_CAPTURE(BM_Batch50, intended, "intended");
 BENCHMARK_CAPTURE(BM_Batch50, csim_lp64, "csim-lp64");
 BENCHMARK_CAPTURE(BM_Batch50, hw_ftz, "hw-ftz");
+// Hoisting without skipping: the speed-up of skipping is BM_Batch50 / this.
+void BM_Batch50NoSkip(benchmark::State& state, const char* profile_name) {
+  batch50(state, profile_name, true, true, false);
+}
+BENCHMARK_CAPTURE(BM_Batch50NoSkip, intended, "intended");
+BENCHMARK_CAPTURE(BM_Batch50NoSkip, hw_ftz, "hw-ftz");
 void BM_Batch50NoHoist(benchmark::State& state, const char* profile_name) { batch50(state, profile_name, false); }
 BENCHMARK_CAPTURE(BM_Batch50NoHoist, intended, "intended");
 BENCHMARK_CAPTURE(BM_Batch50NoHoist, hw_ftz, "hw-ftz");
 // FTZ without the flags' shortcut: every operation flushed, as in a scene full of subnormals.
 void BM_Batch50Flushing(benchmark::State& state, const char* profile_name) { batch50(state, profile_name, true, false); }
 BENCHMARK_CAPTURE(BM_Batch50Flushing, hw_ftz, "hw-ftz");
+
+// The cost of the skip test alone: the 50-quadric scene moved 100 units to
+// the side, out of every ray's way (skipped = 1), with and without skipping.
+void BM_Batch50Aside(benchmark::State& state) {
+  auto coeffs = scene(50, 1);
+  for (std::size_t q = 0; q < 50; ++q) {  // x -> x - 100: d' = d - 100 a, j' = j - 200 d + 10^4 a
+    float* c = coeffs.data() + q * qc::layout::kCoeffsPerQuad;
+    const double a = c[qc::layout::kA], d = c[qc::layout::kD];
+    c[qc::layout::kJ] = static_cast<float>(c[qc::layout::kJ] - 200 * d + 1e4 * a);
+    c[qc::layout::kD] = static_cast<float>(d - 100 * a);
+  }
+  const auto rays = camera(20, 20);
+  std::vector<qc::Output> out(rays.size());
+  qc::BatchStats st;
+  const qc::BatchOptions opt{true, true, state.range(0) != 0};
+  for (auto _ : state) {
+    qc::evaluate_rays({}, 50, coeffs, rays, qc::Profile{}, out, opt, &st);
+    benchmark::DoNotOptimize(out.data());
+  }
+  const double tests = static_cast<double>(state.iterations()) * static_cast<double>(rays.size()) * 50;
+  state.counters["tests/s"] = benchmark::Counter(tests, benchmark::Counter::kIsRate);
+  state.counters["skipped"] = st.tests ? static_cast<double>(st.skipped) / static_cast<double>(st.tests) : 0.0;
+}
+BENCHMARK(BM_Batch50Aside)->Arg(1)->Arg(0);
 
 // Every ray its own call with quadrics of its own: call i gets one of 7
 // seeded scenes (seed 1 + i % 7), so neighbouring calls never share a scene
@@ -186,8 +222,11 @@ constexpr PaperRow kTable1[] = {
 // One image as the paper's host makes it: every ray against each batch of
 // <= 50 quadrics (one kernel call per ray and batch, here one evaluate_rays
 // per batch), keeping the nearest hit over the batches.
+// range(1): 1 with skipping (the default of evaluate_rays), 0 without.
 void BM_Table1(benchmark::State& state) {
   const PaperRow& row = kTable1[state.range(0)];
+  const qc::BatchOptions opt{true, true, state.range(1) != 0};
+  qc::BatchStats st;
   const auto quads = static_cast<std::size_t>(row.quads);
   const auto coeffs = scene(quads, 2);
   const auto rays = camera(20, 20);
@@ -202,7 +241,7 @@ void BM_Table1(benchmark::State& state) {
       qc::evaluate_rays({}, static_cast<std::int32_t>(n),
                         std::span<const float>(coeffs).subspan(first * qc::layout::kCoeffsPerQuad,
                                                                n * qc::layout::kCoeffsPerQuad),
-                        rays, prof, out);
+                        rays, prof, out, opt, &st);
       for (std::size_t i = 0; i < rays.size(); ++i)
         if (out[i].hit() && (best[i] < 0 || out[i].words[0] < best[i])) best[i] = out[i].words[0];
     }
@@ -222,9 +261,11 @@ void BM_Table1(benchmark::State& state) {
   state.counters["py_s/image"] = row.py_image;
   // board per image / model per image
   state.counters["x_board"] = C(images * row.fpga_image, C::kIsRate);
-  state.SetLabel(std::to_string(row.quads) + " quadrics, " + qc::batch_target());
+  state.counters["skipped"] = st.tests ? static_cast<double>(st.skipped) / static_cast<double>(st.tests) : 0.0;
+  state.SetLabel(std::to_string(row.quads) + " quadrics, " + qc::batch_target() +
+                 (opt.skip ? "" : ", no skipping"));
 }
-BENCHMARK(BM_Table1)->DenseRange(0, 5)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Table1)->ArgsProduct({{0, 1, 2, 3, 4, 5}, {1, 0}})->Unit(benchmark::kMicrosecond);
 
 // One image, as the paper's host: each ray against each batch of <= 50
 // quadrics, keeping the nearest hit over batches.

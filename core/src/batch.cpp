@@ -31,6 +31,7 @@
 #include <thread>
 
 #include "quadcheck/core/batch.hpp"
+#include "quadcheck/core/skip.hpp"
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "batch.cpp"
@@ -70,6 +71,25 @@ struct VOps {
   static HWY_INLINE VF div(VF a, VF b) { return flush(hn::Div(a, b)); }
   static HWY_INLINE VF sqrt(VF a) { return flush(hn::Sqrt(a)); }
 };
+
+// The skip test of core/skip.hpp on lanes, in the order of its
+// skip_products and skip_form (whose templates, compiled outside Highway's
+// per-target code, cannot take lanes), with plain IEEE operations: the
+// bound covers their rounding and underflow, flushed or not.
+struct SkipDir {
+  VF xx, yy, zz, xy, xz, yz;
+};
+HWY_INLINE SkipDir SkipProducts(VF dx, VF dy, VF dz) {
+  return SkipDir{hn::Mul(dx, dx), hn::Mul(dy, dy), hn::Mul(dz, dz),
+                 hn::Mul(dx, dy), hn::Mul(dx, dz), hn::Mul(dy, dz)};
+}
+HWY_INLINE VF SkipForm(const float* k, const SkipDir& p) {
+  const DF d;
+  const VF s01 = hn::Add(hn::Mul(hn::Set(d, k[0]), p.xx), hn::Mul(hn::Set(d, k[1]), p.yy));
+  const VF s23 = hn::Add(hn::Mul(hn::Set(d, k[2]), p.zz), hn::Mul(hn::Set(d, k[3]), p.xy));
+  const VF s45 = hn::Add(hn::Mul(hn::Set(d, k[4]), p.xz), hn::Mul(hn::Set(d, k[5]), p.yz));
+  return hn::Add(hn::Add(s01, s23), s45);
+}
 
 // One quadric's coefficients (already loaded, i.e. flushed under FTZ) and
 // the doubled ones the listing forms (2*b, 2*c, 2*d, 2*f, 2*g, 2*i).
@@ -215,25 +235,57 @@ HWY_INLINE void Hit(VF t, const RayV& r, const VF* w, int lp64, std::uint32_t be
 
 // Shared scene. `scene`: per quadric 16 floats (the 10 loaded coefficients,
 // then 2b 2c 2d 2f 2g 2i); `chost`: C per quadric for the shared origin, or
-// null. `ray`: six arrays (px py pz dx dy dz, loaded), `count` a multiple of
-// the lane count. Ray r's index to idx_out[r], its hit words 0-6 to
-// words_out[k * stride + r].
+// null. `skip`: per quadric the SkipBound of core/skip.hpp as 8 floats (form,
+// neg_tau, dsafe), or null (needs chost). `ray`: six arrays (px py pz dx dy
+// dz, loaded), `count` a multiple of the lane count, of which the first
+// `live` are rays of the call (the rest padding). Ray r's index to
+// idx_out[r], its hit words 0-6 to words_out[k * stride + r]. Returns the
+// live ray-quadric tests skipped: a quadric is left out for a vector of rays
+// when the skip test proves, for every lane, that the kernel's disc < 0
+// (t_finals[x] = 0, which the scan never takes).
 template <bool kFtz, bool kHoistC>
-HWY_INLINE void SharedImpl(const float* scene, const float* chost, int n, const float* const* ray,
-                           std::size_t count, float below_f, float above_f, int lp64, std::uint32_t beyond,
-                           std::int32_t* idx_out, float* words_out, std::size_t stride) {
+HWY_INLINE std::uint64_t SharedImpl(const float* scene, const float* chost, const float* skip, int n,
+                                    const float* const* ray, std::size_t count, std::size_t live,
+                                    float below_f, float above_f, int lp64, std::uint32_t beyond,
+                                    std::int32_t* idx_out, float* words_out, std::size_t stride) {
   const DF d;
   const DI di;
   const std::size_t L = hn::Lanes(d);
   const VF below = hn::Set(d, below_f), above = hn::Set(d, above_f);
   const MF all = hn::FirstN(d, L);
+  std::uint64_t skipped = 0;
   for (std::size_t r0 = 0; r0 < count; r0 += L) {
     const RayV r = MakeRay<kFtz>(hn::LoadU(d, ray[0] + r0), hn::LoadU(d, ray[1] + r0),
                                  hn::LoadU(d, ray[2] + r0), hn::LoadU(d, ray[3] + r0),
                                  hn::LoadU(d, ray[4] + r0), hn::LoadU(d, ray[5] + r0));
     VF best = hn::Set(d, kInitialTFinal);
     VI index = hn::Set(di, -1);
-    for (int x = 0; x < n; ++x) {
+    // The skip test's products, and the largest |d_k| of the vector (+inf
+    // if a lane has a NaN: then no quadric's dsafe admits the vector).
+    float dmax = std::numeric_limits<float>::infinity();
+    SkipDir dd{};
+    if (kHoistC && skip) {
+      dd = SkipProducts(r.dx, r.dy, r.dz);
+      const MF num = hn::And(hn::Eq(r.dx, r.dx), hn::And(hn::Eq(r.dy, r.dy), hn::Eq(r.dz, r.dz)));
+      if (hn::AllTrue(d, num))
+        dmax = hn::GetLane(hn::MaxOfLanes(d, hn::Max(hn::Abs(r.dx), hn::Max(hn::Abs(r.dy), hn::Abs(r.dz)))));
+    }
+    const std::uint64_t lanes_live = r0 < live ? std::min(L, live - r0) : 0;
+    // First the test for every quadric, without a branch (n <= 50 < 64
+    // bits), then the quadrics left in ascending x: the scan's order.
+    std::uint64_t todo = n >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << n) - 1;
+    if (kHoistC && skip) {
+      std::uint64_t out = 0;
+      for (int x = 0; x < n; ++x) {
+        const float* k = skip + static_cast<std::size_t>(x) * 8;
+        const bool certain = hn::AllTrue(d, hn::Lt(SkipForm(k, dd), hn::Set(d, k[6])));
+        out |= static_cast<std::uint64_t>(certain & (dmax <= k[7])) << x;
+      }
+      todo &= ~out;
+      skipped += lanes_live * static_cast<std::uint64_t>(hwy::PopCount(out));
+    }
+    for (; todo != 0; todo &= todo - 1) {
+      const int x = static_cast<int>(hwy::Num0BitsBelowLS1Bit_Nonzero64(todo));
       const float* s = scene + static_cast<std::size_t>(x) * 16;
       const Quad q{hn::Set(d, s[0]),  hn::Set(d, s[1]),  hn::Set(d, s[2]),  hn::Set(d, s[3]),
                    hn::Set(d, s[4]),  hn::Set(d, s[5]),  hn::Set(d, s[6]),  hn::Set(d, s[7]),
@@ -249,19 +301,24 @@ HWY_INLINE void SharedImpl(const float* scene, const float* chost, int n, const 
     for (int k = 0; k < 10; ++k) w[k] = hn::GatherIndex(d, scene + k, at);
     Hit<kFtz>(best, r, w, lp64, beyond, words_out + r0, stride);
   }
+  return skipped;
 }
 
-void Shared(const float* scene, const float* chost, int n, const float* const* ray, std::size_t count,
-            int ftz, float below, float above, int lp64, std::uint32_t beyond, std::int32_t* idx_out,
-            float* words_out, std::size_t stride) {
+std::uint64_t Shared(const float* scene, const float* chost, const float* skip, int n, const float* const* ray,
+                     std::size_t count, std::size_t live, int ftz, float below, float above, int lp64,
+                     std::uint32_t beyond, std::int32_t* idx_out, float* words_out, std::size_t stride) {
   if (ftz) {
     if (chost)
-      return SharedImpl<true, true>(scene, chost, n, ray, count, below, above, lp64, beyond, idx_out, words_out, stride);
-    return SharedImpl<true, false>(scene, chost, n, ray, count, below, above, lp64, beyond, idx_out, words_out, stride);
+      return SharedImpl<true, true>(scene, chost, skip, n, ray, count, live, below, above, lp64, beyond, idx_out,
+                                    words_out, stride);
+    return SharedImpl<true, false>(scene, chost, nullptr, n, ray, count, live, below, above, lp64, beyond, idx_out,
+                                   words_out, stride);
   }
   if (chost)
-    return SharedImpl<false, true>(scene, chost, n, ray, count, below, above, lp64, beyond, idx_out, words_out, stride);
-  return SharedImpl<false, false>(scene, chost, n, ray, count, below, above, lp64, beyond, idx_out, words_out, stride);
+    return SharedImpl<false, true>(scene, chost, skip, n, ray, count, live, below, above, lp64, beyond, idx_out,
+                                   words_out, stride);
+  return SharedImpl<false, false>(scene, chost, nullptr, n, ray, count, live, below, above, lp64, beyond, idx_out,
+                                  words_out, stride);
 }
 
 // Calls with quadrics of their own. `stage`: for quadric x and coefficient k
@@ -384,7 +441,7 @@ Output finish(const KernelInput& in, std::int32_t index, const W& w, const Profi
 
 struct Scratch {
   std::vector<float> ray[6];
-  std::vector<float> scene, chost, words, stage, lane_ray;
+  std::vector<float> scene, chost, skip, words, stage, lane_ray;
   std::vector<std::int32_t> index, nq;
 };
 Scratch& scratch() {
@@ -450,8 +507,10 @@ void rays_impl(const Words8& out_init, std::int32_t num_quads, std::span<const f
   const std::size_t padded = (count + kMaxLanes - 1) / kMaxLanes * kMaxLanes;
   bool hoist = opt.hoist;
   for (std::size_t i = 1; hoist && i < count; ++i) hoist = same_origin(rays[i], rays[0]);
+  const bool skip = hoist && opt.skip;
   sc.scene.resize(n * kSceneStride);
   sc.chost.resize(n);
+  sc.skip.resize(n * 8);
   with_arith(prof, [&]<typename A0>() {
     using A = typename A0::ValueOnly;  // the loop's policy in core::evaluate
     for (std::size_t k = 0; k < 6; ++k) {
@@ -469,6 +528,13 @@ void rays_impl(const Words8& out_init, std::int32_t num_quads, std::span<const f
       const std::size_t doubled[6] = {layout::kB, layout::kC, layout::kD, layout::kF, layout::kG, layout::kI};
       for (std::size_t k = 0; k < 6; ++k) s[10 + k] = A::mul(two, s[doubled[k]]);
       if (hoist) sc.chost[x] = quadratic<A>(q, rays[0]).C;
+      if (skip) {
+        const SkipBound b = skip_bound(s, {sc.ray[0][0], sc.ray[1][0], sc.ray[2][0]}, sc.chost[x]);
+        float* k = sc.skip.data() + x * 8;
+        std::copy(b.form.begin(), b.form.end(), k);
+        k[6] = b.neg_tau;
+        k[7] = b.dsafe;
+      }
     }
   });
   sc.words.resize(layout::kOutIndex * padded);
@@ -476,6 +542,7 @@ void rays_impl(const Words8& out_init, std::int32_t num_quads, std::span<const f
   const float* ray_ptr[6];
   for (std::size_t k = 0; k < 6; ++k) ray_ptr[k] = sc.ray[k].data();
   const float* chost = hoist ? sc.chost.data() : nullptr;
+  const float* skipdata = skip ? sc.skip.data() : nullptr;
   const bool ftz = prof.sub == Subnormals::kFlushToZero;
   if (stats) {
     stats->tests += count * n;
@@ -488,12 +555,16 @@ void rays_impl(const Words8& out_init, std::int32_t num_quads, std::span<const f
     const float* rp[6];
     for (std::size_t k = 0; k < 6; ++k) rp[k] = ray_ptr[k] + r0;
     float* words = sc.words.data() + r0;
+    const std::size_t live = r0 < count ? std::min(m, count - r0) : 0;
+    std::uint64_t skipped = 0;  // of the run that stands (the flushing one if it ran)
     const bool flushed = ftz_checked(ftz, opt.ftz_flags, [&](int flush) {
-      HWY_DYNAMIC_DISPATCH(batch_simd::Shared)
-      (sc.scene.data(), chost, static_cast<int>(n), rp, m, flush, below_threshold(prof.eps), kEpsilonAsFloat,
-       prof.read == InvSqrtRead::kLp64 ? 1 : 0, prof.beyond, sc.index.data() + r0, words, padded);
+      skipped = HWY_DYNAMIC_DISPATCH(batch_simd::Shared)(
+          sc.scene.data(), chost, skipdata, static_cast<int>(n), rp, m, live, flush, below_threshold(prof.eps),
+          kEpsilonAsFloat, prof.read == InvSqrtRead::kLp64 ? 1 : 0, prof.beyond, sc.index.data() + r0, words,
+          padded);
     }, [&] { return any_subnormal_word(words, padded, sc.index.data() + r0, m); });
     if (stats && flushed) stats->flushed += m;
+    if (stats) stats->skipped += skipped;
   }
   for (std::size_t i = 0; i < count; ++i)
     out[i] = finish(KernelInput{out_init, rays[i], num_quads, coeffs}, sc.index[i],

@@ -24,7 +24,11 @@
 //    underflow flags prove that no operand or result was subnormal (then
 //    flushing changes nothing), else it redoes the chunk flushing every
 //    operation (batch.cpp, ftz_checked);
-//  - skipping of quadrics by a certified bound: not implemented.
+//  - skipping: with C hoisted, a quadric is left out for a vector of rays
+//    when core/skip.hpp's certified bound proves, for each of them, that the
+//    kernel's float disc is negative (its `continue`: t_finals[x] = 0, which
+//    the scan never takes), so no word can change; the bound is switched
+//    off where it would not hold (NaN or infinite inputs, overflow).
 #pragma once
 
 #include <cstddef>
@@ -40,15 +44,18 @@ namespace quadcheck::core {
 struct BatchOptions {
   bool hoist = true;     // compute C once per shared origin (camera images)
   bool ftz_flags = true; // FTZ: skip the flushing where the CPU's flags prove no subnormal arose
+  bool skip = true;      // with hoist: leave out quadrics a certified bound proves missed (core/skip.hpp)
 };
 
 // What a batch call did, for the bench: ray-quadric tests asked for, how
-// many of them ran with C hoisted, and under FTZ how many rays (in chunks of
-// 64) met a subnormal and ran the flushing code (batch.cpp, ftz_checked).
+// many of them ran with C hoisted, how many were skipped, and under FTZ how
+// many rays (in chunks of 64) met a subnormal and ran the flushing code
+// (batch.cpp, ftz_checked).
 struct BatchStats {
   std::uint64_t tests = 0;
   std::uint64_t hoisted = 0;
   std::uint64_t flushed = 0;
+  std::uint64_t skipped = 0;  // tests left out by the skip bound (their t_finals[x] is certainly 0)
 };
 
 // One scene, many rays: out[i] = evaluate({out_init, rays[i], num_quads,
