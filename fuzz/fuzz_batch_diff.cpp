@@ -13,7 +13,10 @@
 //  * evaluate_batch on the call alone (the staged path) == core::evaluate;
 //  * evaluate_batch on the call and its extra rays (a run sharing a scene:
 //    evaluate_rays, C hoisted for the one origin) == core::evaluate of each;
-//  * evaluate_rays without hoisting == the same.
+//  * evaluate_rays without hoisting == the same; so is evaluate_rays
+//    hoisted without skipping (evaluate_batch skips: BatchOptions' default);
+//  * the skip bound itself (core/skip.hpp): for every ray and quadric it
+//    certifies, the kernel takes `A == 0` or `disc < 0`.
 // Seeds (corpus/batch_diff/): the kernel_diff seeds, each behind one
 // profile byte (0-7: the five presets and the three kinds of variant).
 #include <cstddef>
@@ -25,6 +28,7 @@
 #include "quadcheck/core/float_bits.hpp"
 #include "quadcheck/vectors/from_bytes.hpp"
 #include "quadcheck/core/batch.hpp"
+#include "quadcheck/core/skip.hpp"
 
 namespace {
 
@@ -69,6 +73,40 @@ void expect(const char* what, const core::Profile& p, const quadcheck::vectors::
                           "\n  vector " + qb::describe(v));
 }
 
+// The skip bound on each quadric of `call` for each ray, as batch.cpp
+// computes it (inputs loaded under p, C by core::quadratic).
+void check_skip_bound(const core::Profile& p, const quadcheck::vectors::Vector& v, const core::KernelInput& call,
+                      const std::vector<core::Ray>& rays) {
+  if (call.num_quads <= 0 || call.num_quads > static_cast<std::int32_t>(core::layout::kMaxQuads)) return;
+  core::with_arith(p, [&]<typename A0>() {
+    using A = typename A0::ValueOnly;
+    for (std::int32_t x = 0; x < call.num_quads; ++x) {
+      const float* q = call.coeffs.data() + static_cast<std::size_t>(x) * core::layout::kCoeffsPerQuad;
+      float loaded[core::layout::kCoeffsPerQuad];
+      for (std::size_t k = 0; k < core::layout::kCoeffsPerQuad; ++k) loaded[k] = A::load(q[k]);
+      for (std::size_t i = 0; i < rays.size(); ++i) {
+        const core::Ray& r = rays[i];
+        const std::array<float, 3> o{A::load(r.origin[0]), A::load(r.origin[1]), A::load(r.origin[2])};
+        const std::array<float, 3> d{A::load(r.direction[0]), A::load(r.direction[1]), A::load(r.direction[2])};
+        const core::SkipBound b = core::skip_bound(loaded, o, core::quadratic<A>(q, r).C);
+        if (!core::skip_certified(b, d)) continue;
+        core::KernelInput one = call;
+        one.ray = r;
+        one.num_quads = 1;
+        one.coeffs = call.coeffs.subspan(static_cast<std::size_t>(x) * core::layout::kCoeffsPerQuad,
+                                         core::layout::kCoeffsPerQuad);
+        core::Trace tr;
+        (void)core::evaluate(one, p, &tr);
+        const core::Branch br = tr.quads[0].branch;
+        if (br != core::Branch::kAZero && br != core::Branch::kDiscNegative)
+          qf::fail(kTarget, std::string("skip bound certified quadric ") + std::to_string(x) + " for ray " +
+                                std::to_string(i) + " under " + core::to_spec(p) + ", but the kernel took " +
+                                core::branch_name(br) + "\n  vector " + qb::describe(v));
+      }
+    }
+  });
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -87,7 +125,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::vector<core::Ray> rays;
   for (const auto& c : run) rays.push_back(c.ray);
 
-  std::vector<core::Output> got(run.size()), plain(run.size());
+  std::vector<core::Output> got(run.size()), plain(run.size()), unskipped(run.size());
   for (const auto target : core::batch_targets()) {
     core::force_batch_target(target);
     for (const auto& p : profiles(extra)) {
@@ -97,12 +135,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       expect("staged", p, v, 0, want[0], got[0]);
       core::evaluate_batch(run, p, got);
       core::evaluate_rays(call.out_init, call.num_quads, call.coeffs, rays, p, plain, core::BatchOptions{false});
+      core::evaluate_rays(call.out_init, call.num_quads, call.coeffs, rays, p, unskipped,
+                          core::BatchOptions{true, true, false});
       for (std::size_t i = 0; i < run.size(); ++i) {
         expect("batch", p, v, i, want[i], got[i]);
         expect("rays, not hoisted", p, v, i, want[i], plain[i]);
+        expect("rays, hoisted, not skipped", p, v, i, want[i], unskipped[i]);
       }
     }
   }
   core::force_batch_target(0);
+  for (const auto& p : profiles(extra)) check_skip_bound(p, v, call, rays);
   return 0;
 }

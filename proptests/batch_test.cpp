@@ -2,6 +2,7 @@
 // random calls under random profiles and random SIMD targets
 // (docs/properties.md, "Batch core").
 #include "quadcheck/core/batch.hpp"
+#include "quadcheck/core/skip.hpp"
 #include "support.hpp"
 
 using namespace quadcheck;
@@ -120,4 +121,162 @@ QC_PROP(BatchCore, HoistingChangesNoWord, 200, ()) {
   for (const auto& r : rays) in.push_back(core::KernelInput{k.out_init, r, k.num_quads, k.coeffs});
   check_equal(in, hoisted, p);
   check_equal(in, plain, p);
+}
+
+// ---- Skipping (core/skip.hpp) ------------------------------------------------
+
+namespace {
+
+// A sphere seen from outside and a direction at angle alpha (1 + s) from
+// the line to its centre, alpha the tangent's angle, s = +-2^-k, k in
+// [4, 40]: rays that graze it from either side, where the skip bound is
+// closest to the kernel's disc.
+struct Grazing {
+  core::Ray ray;
+  qv::Coeffs quad;
+};
+rc::Gen<Grazing> gen_grazing(int kmin = 4, int kmax = 40, bool outside = false) {
+  return rc::gen::exec([=] {
+    const double cx = *rc::gen::inRange(-40, 41) / 4.0, cy = *rc::gen::inRange(-40, 41) / 4.0,
+                 cz = 4 + *rc::gen::inRange(0, 80) / 4.0;
+    const double rad = 0.25 + *rc::gen::inRange(0, 40) / 16.0;
+    const double ox = *rc::gen::inRange(-8, 9) / 8.0, oy = *rc::gen::inRange(-8, 9) / 8.0, oz = 0;
+    const double wx = cx - ox, wy = cy - oy, wz = cz - oz, dist = std::sqrt(wx * wx + wy * wy + wz * wz);
+    RC_PRE(dist > rad * 1.01);
+    const double s = std::ldexp(outside ? 1.0 : *rc::gen::element(-1.0, 1.0), -*rc::gen::inRange(kmin, kmax + 1));
+    const double alpha = std::asin(rad / dist) * (1 + s);
+    // u: a unit vector perpendicular to w, at a random angle around it
+    const double th = *rc::gen::inRange(0, 628) / 100.0;
+    double ax = 1, ay = 0, az = 0;
+    if (std::fabs(wx) > std::fabs(wz)) ax = 0, az = 1;
+    double ux = wy * az - wz * ay, uy = wz * ax - wx * az, uz = wx * ay - wy * ax;
+    const double un = std::sqrt(ux * ux + uy * uy + uz * uz);
+    ux /= un, uy /= un, uz /= un;
+    const double vx = (wy * uz - wz * uy) / dist, vy = (wz * ux - wx * uz) / dist, vz = (wx * uy - wy * ux) / dist;
+    const double px = std::cos(th) * ux + std::sin(th) * vx, py = std::cos(th) * uy + std::sin(th) * vy,
+                 pz = std::cos(th) * uz + std::sin(th) * vz;
+    const double ca = std::cos(alpha), sa = std::sin(alpha);
+    Grazing g;
+    g.ray.origin = {static_cast<float>(ox), static_cast<float>(oy), static_cast<float>(oz)};
+    g.ray.direction = {static_cast<float>(ca * wx / dist + sa * px), static_cast<float>(ca * wy / dist + sa * py),
+                       static_cast<float>(ca * wz / dist + sa * pz)};
+    const double k = rad * rad;
+    g.quad = {1, 0, 0, static_cast<float>(-cx), 1, 0, static_cast<float>(-cy), 1, static_cast<float>(-cz),
+              static_cast<float>(cx * cx + cy * cy + cz * cz - k)};
+    return g;
+  });
+}
+
+// What the kernel does with one quadric for one ray under p (the traced branch).
+core::Branch kernel_branch(const qv::Coeffs& q, const core::Ray& r, const core::Profile& p) {
+  core::KernelInput in;
+  in.ray = r;
+  in.num_quads = 1;
+  in.coeffs = q;
+  core::Trace tr;
+  (void)core::evaluate(in, p, &tr);
+  return tr.quads[0].branch;
+}
+
+// skip_certified on one quadric and ray, with the inputs loaded under p and
+// C from core::quadratic, as batch.cpp computes them.
+bool certified(const qv::Coeffs& q, const core::Ray& r, const core::Profile& p) {
+  return core::with_arith(p, [&]<typename A0>() {
+    using A = typename A0::ValueOnly;
+    qv::Coeffs loaded{};
+    for (std::size_t k = 0; k < loaded.size(); ++k) loaded[k] = A::load(q[k]);
+    const std::array<float, 3> o{A::load(r.origin[0]), A::load(r.origin[1]), A::load(r.origin[2])};
+    const std::array<float, 3> d{A::load(r.direction[0]), A::load(r.direction[1]), A::load(r.direction[2])};
+    const core::SkipBound b = core::skip_bound(loaded.data(), o, core::quadratic<A>(q.data(), r).C);
+    return core::skip_certified(b, d);
+  });
+}
+
+}  // namespace
+
+// The bound itself: wherever skip_certified says skip, the kernel's float
+// computation takes `A == 0` or `disc < 0` for that quadric, under every
+// profile; on grazing rays (either side of the tangent, 2^-4 to 2^-40 of
+// its angle), family vectors, scaled and raw-bit vectors.
+QC_PROP(Skip, CertifiedMeansTheKernelContinues, 3000, ()) {
+  const core::Profile p = *gen_profile();
+  core::Ray ray;
+  std::vector<qv::Coeffs> quads;
+  if (*rc::gen::inRange(0, 2) == 0) {
+    const Grazing g = *gen_grazing();
+    ray = g.ray;
+    quads = {g.quad};
+  } else {
+    const qv::Vector v = *gen_any_vector();
+    ray = v.ray;
+    quads = v.quads;
+  }
+  int skips = 0;
+  for (const auto& q : quads) {
+    if (!certified(q, ray, p)) continue;
+    ++skips;
+    const core::Branch b = kernel_branch(q, ray, p);
+    RC_LOG() << "certified, but the kernel took " << core::branch_name(b) << " under " << core::to_spec(p) << "\n";
+    RC_ASSERT(b == core::Branch::kAZero || b == core::Branch::kDiscNegative);
+  }
+  RC_CLASSIFY(skips > 0, "certified");
+}
+
+// The bound is not vacuous (a bound that never skips would pass the
+// property above): grazing rays that miss the sphere by a relative margin
+// of 2^-12 (the exact disc against B^2, in double) are certified.
+QC_PROP(Skip, CertifiesClearMisses, 300, ()) {
+  const core::Profile p = *gen_profile();
+  const Grazing g = *gen_grazing(1, 6, true);
+  const auto& o = g.ray.origin;
+  const auto& d = g.ray.direction;
+  const auto& q = g.quad;
+  const double cx = -q[3], cy = -q[6], cz = -q[8];
+  const double wx = cx - o[0], wy = cy - o[1], wz = cz - o[2];
+  const double dd = double(d[0]) * d[0] + double(d[1]) * d[1] + double(d[2]) * d[2];
+  const double wd = wx * d[0] + wy * d[1] + wz * d[2];
+  const double ww = wx * wx + wy * wy + wz * wz;
+  const double k = (cx * cx + cy * cy + cz * cz) - q[9];  // radius^2
+  const double disc4 = wd * wd - dd * (ww - k);            // disc / 4, exact up to double rounding
+  RC_PRE(-disc4 > 0x1p-12 * dd * ww);
+  RC_LOG() << "disc/4 " << disc4 << " against B^2/4 " << dd * ww << "\n";
+  RC_ASSERT(certified(g.quad, g.ray, p));
+}
+
+// Skipped against unskipped evaluation, word for word, on every target:
+// camera scenes (one origin, many rays) of family, stress-scaled and raw-bit
+// quadrics, and grazing spheres.
+QC_PROP(Skip, ChangesNoWord, 300, ()) {
+  const OnTarget target(*gen_target());
+  const core::Profile p = *gen_profile();
+  qv::Vector base = *rc::gen::oneOf(gen_family_vector(all_ray_kinds(), 50), gen_scaled_vector(), gen_bits_vector(4));
+  std::vector<core::Ray> rays;
+  const int n = *rc::gen::inRange(1, 70);
+  for (int k = 0; k < n; ++k) {
+    core::Ray r = base.ray;
+    if (*rc::gen::inRange(0, 4) == 0) {
+      const Grazing g = *gen_grazing();
+      r.direction = g.ray.direction;
+      if (base.num_quads < 50 && *rc::gen::inRange(0, 2) == 0) {
+        base.quads.push_back(g.quad);
+        ++base.num_quads;
+      }
+    } else {
+      r.direction = (*gen_any_vector()).ray.direction;
+    }
+    rays.push_back(r);
+  }
+  const core::KernelInput k = base.input();
+  std::vector<core::Output> skipped(rays.size()), plain(rays.size());
+  core::BatchStats st;
+  core::evaluate_rays(k.out_init, k.num_quads, k.coeffs, rays, p, skipped, core::BatchOptions{true, true, true}, &st);
+  core::evaluate_rays(k.out_init, k.num_quads, k.coeffs, rays, p, plain, core::BatchOptions{true, true, false});
+  RC_CLASSIFY(st.skipped > 0, "skipped some");
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    RC_LOG() << "ray " << i << " profile " << core::to_spec(p) << " target " << core::batch_target() << "\n";
+    RC_ASSERT(show(skipped[i]) == show(plain[i]));
+  }
+  std::vector<core::KernelInput> in;
+  for (const auto& r : rays) in.push_back(core::KernelInput{k.out_init, r, k.num_quads, k.coeffs});
+  check_equal(in, skipped, p);
 }
