@@ -85,6 +85,7 @@ struct EvalArgs {
   std::string profile = std::string(core::default_profile().name);
   std::string engine = "batch";  // core backend: batch (SIMD) or scalar; the words are the same
   unsigned threads = 1;
+  bool no_skip = false;  // batch engine: no certified skipping of quadrics (the same bytes)
 };
 
 // Vectors evaluated per block by the batch core.
@@ -137,7 +138,9 @@ int run_eval(const EvalArgs& a) {
       in.clear();
       for (const auto& b : block) in.push_back(b.input());
       out.resize(in.size());
-      core::evaluate_batch(in, *prof, out, a.threads);
+      core::BatchOptions opt;
+      opt.skip = !a.no_skip;
+      core::evaluate_batch(in, *prof, out, a.threads, opt);
       for (std::size_t i = 0; i < block.size(); ++i) {
         r.id = block[i].id;
         r.words = out[i].words;
@@ -192,6 +195,10 @@ void register_eval(CLI::App& app) {
                   "file does not depend on it")
       ->check(CLI::Range(1u, 256u))
       ->capture_default_str();
+  cmd->add_flag("--no-skip", args->no_skip,
+                "Core backend, batch engine: evaluate every quadric for every ray, without the "
+                "certified skipping of quadrics a camera ray certainly misses (core/skip.hpp); the "
+                "result file is the same");
   cmd->footer("Backends:" + backends + "\nProfile presets (the first is the default):" + presets +
               "\nExit status 0 when every vector was evaluated; 2 on bad input (one line FILE:LINE: what) "
               "with no output file written.");

@@ -625,7 +625,8 @@ bool same_scene(const KernelInput& a, const KernelInput& b) {
 // A run of calls sharing a scene this long goes through evaluate_rays.
 constexpr std::size_t kMinSharedRun = 4;
 
-void batch_impl(std::span<const KernelInput> in, const Profile& prof, std::span<Output> out) {
+void batch_impl(std::span<const KernelInput> in, const Profile& prof, std::span<Output> out,
+                const BatchOptions& opt) {
   std::vector<const KernelInput*> staged;
   std::vector<Output*> staged_out;
   std::vector<Ray> rays;
@@ -638,7 +639,7 @@ void batch_impl(std::span<const KernelInput> in, const Profile& prof, std::span<
       rays.clear();
       for (std::size_t k = i; k < j; ++k) rays.push_back(in[k].ray);
       // The run's own coefficient span is the first call's; the others are equal.
-      rays_impl(in[i].out_init, in[i].num_quads, in[i].coeffs, rays, prof, out.subspan(i, j - i), {}, nullptr);
+      rays_impl(in[i].out_init, in[i].num_quads, in[i].coeffs, rays, prof, out.subspan(i, j - i), opt, nullptr);
     } else {
       for (std::size_t k = i; k < j; ++k) {
         staged.push_back(&in[k]);
@@ -659,18 +660,18 @@ void evaluate_rays(const Words8& out_init, std::int32_t num_quads, std::span<con
 }
 
 void evaluate_batch(std::span<const KernelInput> in, const Profile& prof, std::span<Output> out) {
-  batch_impl(in, prof, out.first(in.size()));
+  batch_impl(in, prof, out.first(in.size()), {});
 }
 
 void evaluate_batch(std::span<const KernelInput> in, const Profile& prof, std::span<Output> out,
-                    unsigned threads) {
+                    unsigned threads, const BatchOptions& opt) {
   threads = std::max(1u, threads);
   const std::size_t share = (in.size() + threads - 1) / threads;
-  if (threads == 1 || in.size() < 2 * kMaxLanes) return batch_impl(in, prof, out.first(in.size()));
+  if (threads == 1 || in.size() < 2 * kMaxLanes) return batch_impl(in, prof, out.first(in.size()), opt);
   std::vector<std::thread> pool;
   for (std::size_t first = 0; first < in.size(); first += share) {
     const std::size_t n = std::min(share, in.size() - first);
-    pool.emplace_back([=] { batch_impl(in.subspan(first, n), prof, out.subspan(first, n)); });
+    pool.emplace_back([=] { batch_impl(in.subspan(first, n), prof, out.subspan(first, n), opt); });
   }
   for (auto& t : pool) t.join();
 }

@@ -109,7 +109,8 @@ TEST_F(Targets, DefaultSetEveryProfileEveryTarget) {
   }
 }
 
-// Threads change nothing; nor does hoisting C for a shared origin.
+// Threads change nothing; nor does hoisting C for a shared origin, nor
+// skipping quadrics by the certified bound.
 TEST(Batch, ThreadsAndHoisting) {
   const auto& ds = default_set();
   const qc::Profile p = *qc::find_preset("hw-ftz");
@@ -129,15 +130,20 @@ TEST(Batch, ThreadsAndHoisting) {
   ASSERT_EQ(rays.size(), 400u);
   const qc::KernelInput& k = ds.in[first];
   for (const auto& prof : profile_corners())
-    for (bool hoist : {false, true}) {
+    for (int mode = 0; mode < 3; ++mode) {  // not hoisted; hoisted; hoisted and skipping
+      const bool hoist = mode > 0, skip = mode == 2;
       std::vector<qc::Output> out(rays.size());
       qc::BatchStats st;
-      qc::evaluate_rays(k.out_init, k.num_quads, k.coeffs, rays, prof, out, qc::BatchOptions{hoist}, &st);
+      qc::evaluate_rays(k.out_init, k.num_quads, k.coeffs, rays, prof, out, qc::BatchOptions{hoist, true, skip},
+                        &st);
       EXPECT_EQ(st.tests, rays.size() * static_cast<std::size_t>(k.num_quads));
       EXPECT_EQ(st.hoisted, hoist ? st.tests : 0u);
+      // scene-a's camera misses most of its quadrics with most rays: the bound skips some
+      if (skip) EXPECT_GT(st.skipped, 0u) << qc::to_spec(prof);
+      else EXPECT_EQ(st.skipped, 0u);
       for (std::size_t i = 0; i < rays.size(); ++i) {
         const qc::Output want = qc::evaluate(qc::KernelInput{k.out_init, rays[i], k.num_quads, k.coeffs}, prof);
-        ASSERT_EQ(hex_words(out[i]), hex_words(want)) << qc::to_spec(prof) << " ray " << i << " hoist " << hoist;
+        ASSERT_EQ(hex_words(out[i]), hex_words(want)) << qc::to_spec(prof) << " ray " << i << " mode " << mode;
       }
     }
 }

@@ -1,5 +1,6 @@
 // quadcheck eval on the batch core: result files byte-identical to the
-// scalar engine's, whatever --threads; bad --engine and --threads refused.
+// scalar engine's, whatever --threads, with or without skipping (--no-skip);
+// bad --engine and --threads refused.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -33,10 +34,13 @@ TEST(EvalBatch, ByteIdenticalToScalarUnderEveryPresetAndThreads) {
     ASSERT_EQ(run_qc(dir, common + " --engine scalar --out '" + s + "'"), 0);
     ASSERT_EQ(run_qc(dir, common + " --out '" + b1 + "'"), 0);  // batch is the default
     ASSERT_EQ(run_qc(dir, common + " --engine batch --threads 3 --out '" + b3 + "'"), 0);
+    const std::string ns = dir.file("ns.jsonl");
+    ASSERT_EQ(run_qc(dir, common + " --no-skip --out '" + ns + "'"), 0);
     const std::string scalar = read_file(s);
     EXPECT_GT(scalar.size(), 100000u);
     EXPECT_TRUE(read_file(b1) == scalar) << p << ": batch differs from scalar";
     EXPECT_TRUE(read_file(b3) == scalar) << p << ": batch on 3 threads differs from scalar";
+    EXPECT_TRUE(read_file(ns) == scalar) << p << ": batch without skipping differs from scalar";
   }
 }
 

@@ -71,9 +71,10 @@ void evaluate_rays(const Words8& out_init, std::int32_t num_quads, std::span<con
 void evaluate_batch(std::span<const KernelInput> in, const Profile& prof, std::span<Output> out);
 
 // The same on `threads` threads (>= 1), each taking a contiguous share; the
-// result does not depend on the number of threads.
+// result does not depend on the number of threads, nor on `opt` (its hoist
+// and skip apply to the runs that go through evaluate_rays).
 void evaluate_batch(std::span<const KernelInput> in, const Profile& prof, std::span<Output> out,
-                    unsigned threads);
+                    unsigned threads, const BatchOptions& opt = {});
 
 // The SIMD target dispatch chose on this CPU ("AVX3", "AVX2", "EMU128", ...).
 const char* batch_target();
