@@ -3,6 +3,7 @@
 // (docs/properties.md, "Batch core").
 #include "quadcheck/core/batch.hpp"
 #include "quadcheck/core/skip.hpp"
+#include "quadcheck/vectors/stress.hpp"
 #include "support.hpp"
 
 using namespace quadcheck;
@@ -135,35 +136,52 @@ struct Grazing {
   core::Ray ray;
   qv::Coeffs quad;
 };
+// A sphere (centre, radius) seen from an origin outside it.
+struct SphereView {
+  double c[3], rad, o[3];
+};
+rc::Gen<SphereView> gen_sphere_view() {
+  return rc::gen::exec([] {
+    SphereView v{{*rc::gen::inRange(-40, 41) / 4.0, *rc::gen::inRange(-40, 41) / 4.0, 4 + *rc::gen::inRange(0, 80) / 4.0},
+                 0.25 + *rc::gen::inRange(0, 40) / 16.0,
+                 {*rc::gen::inRange(-8, 9) / 8.0, *rc::gen::inRange(-8, 9) / 8.0, 0}};
+    return v;
+  });
+}
+// The ray from v's origin at angle alpha (1 + s) from the line to the
+// centre (alpha: the tangent's), turned by th about that line.
+Grazing grazing_ray(const SphereView& v, double s, double th) {
+  const double wx = v.c[0] - v.o[0], wy = v.c[1] - v.o[1], wz = v.c[2] - v.o[2];
+  const double dist = std::sqrt(wx * wx + wy * wy + wz * wz);
+  const double alpha = std::asin(std::min(1.0, v.rad / dist)) * (1 + s);
+  double ax = 1, ay = 0, az = 0;  // u, v': unit vectors perpendicular to w
+  if (std::fabs(wx) > std::fabs(wz)) ax = 0, az = 1;
+  double ux = wy * az - wz * ay, uy = wz * ax - wx * az, uz = wx * ay - wy * ax;
+  const double un = std::sqrt(ux * ux + uy * uy + uz * uz);
+  ux /= un, uy /= un, uz /= un;
+  const double vx = (wy * uz - wz * uy) / dist, vy = (wz * ux - wx * uz) / dist, vz = (wx * uy - wy * ux) / dist;
+  const double px = std::cos(th) * ux + std::sin(th) * vx, py = std::cos(th) * uy + std::sin(th) * vy,
+               pz = std::cos(th) * uz + std::sin(th) * vz;
+  const double ca = std::cos(alpha), sa = std::sin(alpha);
+  Grazing g;
+  g.ray.origin = {static_cast<float>(v.o[0]), static_cast<float>(v.o[1]), static_cast<float>(v.o[2])};
+  g.ray.direction = {static_cast<float>(ca * wx / dist + sa * px), static_cast<float>(ca * wy / dist + sa * py),
+                     static_cast<float>(ca * wz / dist + sa * pz)};
+  const double cx = v.c[0], cy = v.c[1], cz = v.c[2];
+  g.quad = {1, 0, 0, static_cast<float>(-cx), 1, 0, static_cast<float>(-cy), 1, static_cast<float>(-cz),
+            static_cast<float>(cx * cx + cy * cy + cz * cz - v.rad * v.rad)};
+  return g;
+}
+// s = +-2^-k, k in [kmin, kmax] (+ only if `outside`), any turn.
+rc::Gen<double> gen_tangent_offset(int kmin, int kmax, bool outside) {
+  return rc::gen::exec([=] {
+    return std::ldexp(outside ? 1.0 : *rc::gen::element(-1.0, 1.0), -*rc::gen::inRange(kmin, kmax + 1));
+  });
+}
 rc::Gen<Grazing> gen_grazing(int kmin = 4, int kmax = 40, bool outside = false) {
   return rc::gen::exec([=] {
-    const double cx = *rc::gen::inRange(-40, 41) / 4.0, cy = *rc::gen::inRange(-40, 41) / 4.0,
-                 cz = 4 + *rc::gen::inRange(0, 80) / 4.0;
-    const double rad = 0.25 + *rc::gen::inRange(0, 40) / 16.0;
-    const double ox = *rc::gen::inRange(-8, 9) / 8.0, oy = *rc::gen::inRange(-8, 9) / 8.0, oz = 0;
-    const double wx = cx - ox, wy = cy - oy, wz = cz - oz, dist = std::sqrt(wx * wx + wy * wy + wz * wz);
-    RC_PRE(dist > rad * 1.01);
-    const double s = std::ldexp(outside ? 1.0 : *rc::gen::element(-1.0, 1.0), -*rc::gen::inRange(kmin, kmax + 1));
-    const double alpha = std::asin(rad / dist) * (1 + s);
-    // u: a unit vector perpendicular to w, at a random angle around it
-    const double th = *rc::gen::inRange(0, 628) / 100.0;
-    double ax = 1, ay = 0, az = 0;
-    if (std::fabs(wx) > std::fabs(wz)) ax = 0, az = 1;
-    double ux = wy * az - wz * ay, uy = wz * ax - wx * az, uz = wx * ay - wy * ax;
-    const double un = std::sqrt(ux * ux + uy * uy + uz * uz);
-    ux /= un, uy /= un, uz /= un;
-    const double vx = (wy * uz - wz * uy) / dist, vy = (wz * ux - wx * uz) / dist, vz = (wx * uy - wy * ux) / dist;
-    const double px = std::cos(th) * ux + std::sin(th) * vx, py = std::cos(th) * uy + std::sin(th) * vy,
-                 pz = std::cos(th) * uz + std::sin(th) * vz;
-    const double ca = std::cos(alpha), sa = std::sin(alpha);
-    Grazing g;
-    g.ray.origin = {static_cast<float>(ox), static_cast<float>(oy), static_cast<float>(oz)};
-    g.ray.direction = {static_cast<float>(ca * wx / dist + sa * px), static_cast<float>(ca * wy / dist + sa * py),
-                       static_cast<float>(ca * wz / dist + sa * pz)};
-    const double k = rad * rad;
-    g.quad = {1, 0, 0, static_cast<float>(-cx), 1, 0, static_cast<float>(-cy), 1, static_cast<float>(-cz),
-              static_cast<float>(cx * cx + cy * cy + cz * cz - k)};
-    return g;
+    const SphereView v = *gen_sphere_view();
+    return grazing_ray(v, *gen_tangent_offset(kmin, kmax, outside), *rc::gen::inRange(0, 628) / 100.0);
   });
 }
 
@@ -244,27 +262,48 @@ QC_PROP(Skip, CertifiesClearMisses, 300, ()) {
 }
 
 // Skipped against unskipped evaluation, word for word, on every target:
-// camera scenes (one origin, many rays) of family, stress-scaled and raw-bit
-// quadrics, and grazing spheres.
+// camera scenes (one origin, many rays) of family, scaled and raw-bit
+// quadrics and of the stress families, with grazing rays among them; and
+// grazing cameras, every ray near the tangent of one sphere.
 QC_PROP(Skip, ChangesNoWord, 300, ()) {
   const OnTarget target(*gen_target());
   const core::Profile p = *gen_profile();
-  qv::Vector base = *rc::gen::oneOf(gen_family_vector(all_ray_kinds(), 50), gen_scaled_vector(), gen_bits_vector(4));
+  qv::Vector base;
   std::vector<core::Ray> rays;
-  const int n = *rc::gen::inRange(1, 70);
-  for (int k = 0; k < n; ++k) {
-    core::Ray r = base.ray;
-    if (*rc::gen::inRange(0, 4) == 0) {
-      const Grazing g = *gen_grazing();
-      r.direction = g.ray.direction;
-      if (base.num_quads < 50 && *rc::gen::inRange(0, 2) == 0) {
-        base.quads.push_back(g.quad);
-        ++base.num_quads;
-      }
-    } else {
-      r.direction = (*gen_any_vector()).ray.direction;
+  const int kind = *rc::gen::element(0, 1, 2);
+  if (kind == 0) {
+    // a grazing camera: spheres seen from one origin, up to 64 rays grazing
+    // one of them within 2^-4 to 2^-40 of the tangent (whole vectors of lanes
+    // near the bound's edge)
+    const SphereView v = *gen_sphere_view();
+    const int n = *rc::gen::inRange(1, 65);
+    const double th0 = *rc::gen::inRange(0, 628) / 100.0;
+    for (int k = 0; k < n; ++k) {
+      const Grazing g = grazing_ray(v, *gen_tangent_offset(4, 40, false), th0 + 0.001 * k);
+      if (k == 0) base = assemble(g.ray, {g.quad});
+      rays.push_back(g.ray);
     }
-    rays.push_back(r);
+    const int extra = *rc::gen::inRange(0, 4);
+    for (int k = 0; k < extra; ++k) {
+      SphereView w = *gen_sphere_view();
+      for (std::size_t i = 0; i < 3; ++i) w.o[i] = v.o[i];
+      base.quads.push_back(grazing_ray(w, 0, 0).quad);
+      ++base.num_quads;
+    }
+  } else {
+    if (kind == 1) {
+      base = *rc::gen::oneOf(gen_family_vector(all_ray_kinds(), 50), gen_scaled_vector(), gen_bits_vector(4));
+    } else {  // the stress families of vectors/stress.hpp
+      qv::stress::Gen sg(*rc::gen::arbitrary<std::uint64_t>());
+      base = sg.make(static_cast<qv::stress::Family>(*rc::gen::inRange(0, qv::stress::kFamilyCount)));
+      base.num_quads = static_cast<std::int32_t>(base.quads.size());
+    }
+    const int n = *rc::gen::inRange(1, 70);
+    for (int k = 0; k < n; ++k) {
+      core::Ray r = base.ray;
+      r.direction = (*rc::gen::inRange(0, 4) == 0 ? (*gen_grazing()).ray : (*gen_any_vector()).ray).direction;
+      rays.push_back(r);
+    }
   }
   const core::KernelInput k = base.input();
   std::vector<core::Output> skipped(rays.size()), plain(rays.size());
@@ -272,6 +311,7 @@ QC_PROP(Skip, ChangesNoWord, 300, ()) {
   core::evaluate_rays(k.out_init, k.num_quads, k.coeffs, rays, p, skipped, core::BatchOptions{true, true, true}, &st);
   core::evaluate_rays(k.out_init, k.num_quads, k.coeffs, rays, p, plain, core::BatchOptions{true, true, false});
   RC_CLASSIFY(st.skipped > 0, "skipped some");
+  RC_TAG(kind == 0 ? "grazing camera" : kind == 1 ? "generated scene" : "stress scene");
   for (std::size_t i = 0; i < rays.size(); ++i) {
     RC_LOG() << "ray " << i << " profile " << core::to_spec(p) << " target " << core::batch_target() << "\n";
     RC_ASSERT(show(skipped[i]) == show(plain[i]));
