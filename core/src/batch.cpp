@@ -18,6 +18,13 @@
 // on the winning quadric alone (it is selected there too: its t is below the
 // initial t_final and not 0), so that code exists once.
 //
+// Skipping (core/skip.hpp): with C hoisted, each quadric's SkipBound is
+// computed once per call; each vector of rays runs the bound's test for
+// every quadric first (a mask, no branch), then the quadric loop visits only
+// the quadrics some lane may not miss, in ascending order. A skipped
+// quadric's t_finals[x] is certainly 0, which the scan never takes, so each
+// lane still meets its nonzero candidates in the scalar order.
+//
 // The epsilon compares. float(0.0008) = 0x3A51B717 lies below the double
 // 0.0008 and the next float 0x3A51B718 above it, so for a float t
 //   (double)t < 0.0008  <=>  t < 0x3A51B718      (eps=double)
