@@ -1,31 +1,30 @@
 // fuzz/fuzz_vector_reader.cpp - the vector and result file readers.
 //
-// Feeds: the bytes, as they are, as a file, read twice through the quadcheck
-// readers (quadcheck/vectors/io.hpp): once as a vector file (VectorReader),
-// once as a result file (ResultReader). The file lives in a private
-// temporary directory (/dev/shm when writable, else $TMPDIR or /tmp).
+// Feeds: the bytes, as they are, as the contents of a file named
+// "fuzz-input.jsonl", read twice through the quadcheck readers
+// (quadcheck/vectors/io.hpp) from memory (InputBuffer: the file readers' own
+// line loop and parser, without the file): once as a vector file
+// (VectorReader), once as a result file (ResultReader).
 //
 // Asserts (abort on failure):
 //  * reading gives records and ends normally, or throws an InputError whose
 //    what() is "<name>:<line>: <message>" with <name> the file, <line> the
 //    error's line() (1 <= line <= the file's line count + 1) and a message
 //    without a newline; any other exception, or a crash, is a failure;
-//  * the records read (all of them, or those before the error) written with
-//    the writer (VectorWriter / ResultWriter, with the provenance header read,
-//    if any) read back without error, as the same number of records with
-//    identical ids, counts, strings and float bits (NaN payloads, -0), and
-//    the same provenance.
-#include <unistd.h>
-
+//  * the records read (all of them, or those before the error), written as
+//    RecordWriter writes a file (the provenance header read, if any, then
+//    one append_*_line per record, each with its newline) and read back from
+//    memory, give no error, the same number of records with identical ids,
+//    counts, strings and float bits (NaN payloads, -0), and the same
+//    provenance. (The file path of the readers and writers is tested by
+//    tests/vectors: the bad-input tests read every case from a file and from
+//    memory and require the same records and error.)
 #include <cstddef>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <exception>
-#include <filesystem>
 #include <optional>
 #include <string>
-#include <system_error>
+#include <string_view>
 #include <vector>
 
 #include "fuzz_check.hpp"
@@ -39,42 +38,16 @@ namespace core = quadcheck::core;
 using quadcheck::fuzz::fail;
 constexpr const char* kTarget = "fuzz_vector_reader";
 constexpr std::size_t kMaxRecords = 4096;
-
-// The private directory, made on first use and removed at exit. Held by a
-// pointer that is never freed, so that it outlives the exit handler.
-const std::string& work_dir() {
-  static const std::string* dir = [] {
-    std::string base = "/dev/shm";
-    if (::access(base.c_str(), W_OK) != 0) {
-      const char* t = std::getenv("TMPDIR");
-      base = t && *t ? t : "/tmp";
-    }
-    std::string tmpl = base + "/quadcheck-fuzz-XXXXXX";
-    if (!::mkdtemp(tmpl.data())) fail(kTarget, "cannot create a directory under " + base);
-    return new std::string(tmpl);
-  }();
-  static const bool cleanup = [] {
-    std::atexit([] {
-      std::error_code ec;
-      std::filesystem::remove_all(*dir, ec);
-    });
-    return true;
-  }();
-  (void)cleanup;
-  return *dir;
-}
-
-void write_file(const std::string& path, const std::uint8_t* data, std::size_t size) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f || (size && std::fwrite(data, 1, size, f) != size) || std::fclose(f) != 0)
-    fail(kTarget, "cannot write " + path);
-}
+constexpr const char* kName = "fuzz-input.jsonl";
 
 std::size_t line_count(const std::uint8_t* data, std::size_t size) {
   std::size_t n = 0;
   for (std::size_t k = 0; k < size; ++k) n += data[k] == '\n';
   return n + 1;
 }
+
+void append_line(std::string& out, const qv::Vector& v) { qv::append_vector_line(out, v); }
+void append_line(std::string& out, const qv::Result& r) { qv::append_result_line(out, r); }
 
 void check_error(const qv::InputError& e, const std::string& path, std::size_t lines, const char* as) {
   const std::string what = e.what();
@@ -113,11 +86,11 @@ bool same(const qv::Provenance& a, const qv::Provenance& b) {
 
 // Reads `path` as Reader's kind; returns the records before the end or error.
 template <typename Reader, typename Record>
-std::vector<Record> read_all(const std::string& path, std::size_t lines, const char* as,
+std::vector<Record> read_all(std::string_view bytes, std::size_t lines, const char* as,
                              std::optional<qv::Provenance>& prov) {
   std::vector<Record> got;
   try {
-    Reader r(path);
+    Reader r(qv::InputBuffer{bytes, kName});
     prov = r.provenance();
     Record rec;
     while (got.size() < kMaxRecords && r.next(rec)) {
@@ -127,35 +100,36 @@ std::vector<Record> read_all(const std::string& path, std::size_t lines, const c
       got.push_back(rec);
     }
   } catch (const qv::InputError& e) {
-    check_error(e, path, lines, as);
+    check_error(e, kName, lines, as);
   } catch (const std::exception& e) {
     fail(kTarget, std::string("reading as ") + as + ": not an InputError: " + e.what());
   }
   return got;
 }
 
-template <typename Reader, typename Writer, typename Record>
+template <typename Reader, typename Record>
 void round_trip(const std::uint8_t* data, std::size_t size, const char* kind) {
-  const std::string& dir = work_dir();
-  const std::string in_path = dir + "/in.jsonl";
-  const std::string out_path = dir + "/out.jsonl";
-  write_file(in_path, data, size);
+  const std::string_view bytes(reinterpret_cast<const char*>(data), size);
   std::optional<qv::Provenance> prov;
-  const std::vector<Record> got = read_all<Reader, Record>(in_path, line_count(data, size), kind, prov);
+  const std::vector<Record> got = read_all<Reader, Record>(bytes, line_count(data, size), kind, prov);
   if (got.empty()) return;
 
   const qv::Provenance header = prov ? *prov : qv::make_provenance(kind, "fuzz_vector_reader", 0, "{}");
+  std::string written;
   try {
-    Writer w(out_path, header);
-    for (const Record& r : got) w.write(r);
-    w.commit();
+    written = qv::format_provenance_line(header);
+    written += '\n';
+    for (const Record& r : got) {
+      append_line(written, r);
+      written += '\n';
+    }
   } catch (const std::exception& e) {
     fail(kTarget, std::string("writing back ") + std::to_string(got.size()) + " " + kind + " failed: " + e.what());
   }
   std::optional<qv::Provenance> prov2;
   std::vector<Record> again;
   try {
-    Reader r(out_path);
+    Reader r(qv::InputBuffer{written, "written.jsonl"});
     prov2 = r.provenance();
     Record rec;
     while (r.next(rec)) again.push_back(rec);
@@ -171,13 +145,12 @@ void round_trip(const std::uint8_t* data, std::size_t size, const char* kind) {
                         "\") differs after writing and re-reading");
   if (!prov2 || !same(header, *prov2))
     fail(kTarget, std::string("the provenance header of the ") + kind + " file differs after writing and re-reading");
-  std::remove(out_path.c_str());
 }
 
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  round_trip<qv::VectorReader, qv::VectorWriter, qv::Vector>(data, size, "vectors");
-  round_trip<qv::ResultReader, qv::ResultWriter, qv::Result>(data, size, "results");
+  round_trip<qv::VectorReader, qv::Vector>(data, size, "vectors");
+  round_trip<qv::ResultReader, qv::Result>(data, size, "results");
   return 0;
 }

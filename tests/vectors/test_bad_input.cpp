@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "quadcheck/vectors/io.hpp"
 #include "test_util.hpp"
@@ -22,40 +24,43 @@ std::string line_with(const std::string& id, const std::string& num, const std::
   return "{\"id\":\"" + id + "\",\"num_quads\":" + num + ",\"ray\":" + ray + ",\"quads\":" + quads + extra + "}";
 }
 
-// Reads the whole of `content` as a vector file; returns the error's what()
-// (or "no error").
-std::string vector_error(const std::string& content, const std::string& name = "v.jsonl") {
+// Reads the whole of `content` with Reader, from a file and from memory
+// (InputBuffer named as the file): both must give the same records, lines and
+// error. Returns the error's what() without the directory (or "no error").
+template <typename Reader, typename Record>
+std::string read_error(const std::string& content, const std::string& name) {
   TempDir dir;
   const std::string path = dir.file(name);
   write_file(path, content);
-  try {
-    qv::VectorReader r(path);
-    qv::Vector v;
-    while (r.next(v)) {
+  auto drain = [&](auto make) {
+    std::string what = "no error";
+    std::vector<std::pair<std::string, std::size_t>> seen;
+    try {
+      Reader r = make();
+      Record rec;
+      while (r.next(rec)) seen.emplace_back(rec.id, r.line());
+      EXPECT_EQ(r.bytes_read(), content.size());
+    } catch (const qv::InputError& e) {
+      what = e.what();
+      EXPECT_EQ(what.rfind(path + ":", 0), 0u) << what;
+      EXPECT_EQ(what, e.file() + ":" + std::to_string(e.line()) + ": " + e.message());
+      what = what.substr(dir.path().string().size() + 1);
     }
-  } catch (const qv::InputError& e) {
-    // Strip the directory, keep "NAME:LINE: message".
-    const std::string w = e.what();
-    EXPECT_EQ(w.rfind(path + ":", 0), 0u) << w;
-    EXPECT_EQ(w, e.file() + ":" + std::to_string(e.line()) + ": " + e.message());
-    return w.substr(dir.path().string().size() + 1);
-  }
-  return "no error";
+    return std::make_pair(what, seen);
+  };
+  const auto from_file = drain([&] { return Reader(path); });
+  const auto from_memory = drain([&] { return Reader(qv::InputBuffer{content, path}); });
+  EXPECT_EQ(from_file.first, from_memory.first) << "file and memory readers disagree";
+  EXPECT_EQ(from_file.second, from_memory.second) << "file and memory readers disagree";
+  return from_file.first;
+}
+
+std::string vector_error(const std::string& content, const std::string& name = "v.jsonl") {
+  return read_error<qv::VectorReader, qv::Vector>(content, name);
 }
 
 std::string result_error(const std::string& content) {
-  TempDir dir;
-  const std::string path = dir.file("r.jsonl");
-  write_file(path, content);
-  try {
-    qv::ResultReader r(path);
-    qv::Result res;
-    while (r.next(res)) {
-    }
-  } catch (const qv::InputError& e) {
-    return std::string(e.what()).substr(dir.path().string().size() + 1);
-  }
-  return "no error";
+  return read_error<qv::ResultReader, qv::Result>(content, "r.jsonl");
 }
 
 const std::string kRay = "[0,0,0,0,0,1]";

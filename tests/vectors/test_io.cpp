@@ -148,3 +148,48 @@ TEST(VectorReader, StreamsALargeFile) {
   // One line is ~300 bytes; the buffer never holds more than a line or so.
   EXPECT_LT(max_capacity, 4096u);
 }
+
+// The in-memory reader (InputBuffer) reads the bytes of a written file as the
+// file reader does: same provenance, records (by encoding), lines and count;
+// its errors name the buffer.
+TEST(VectorReader, ReadsFromMemoryAsFromTheFile) {
+  TempDir dir;
+  const std::string path = dir.file("v.jsonl");
+  {
+    qv::VectorWriter w(path, qv::make_provenance("vectors", "test", 7, R"({"k":1})"));
+    qv::Vector v;
+    v.num_quads = 2;
+    v.quads.resize(2);
+    for (std::size_t k = 0; k < 50; ++k) {
+      v.id = "m" + std::to_string(k);
+      v.quads[k % 2][k % 10] = -static_cast<float>(k) / 3.0F;
+      v.ray.direction[k % 3] = quadcheck::core::from_bits(0x7FC00001u + static_cast<std::uint32_t>(k));
+      w.write(v);
+    }
+    w.commit();
+  }
+  const std::string bytes = read_file(path);
+  qv::VectorReader f(path);
+  qv::VectorReader m(qv::InputBuffer{bytes, "mem.jsonl"});
+  EXPECT_EQ(m.path(), "mem.jsonl");
+  ASSERT_TRUE(f.provenance() && m.provenance());
+  EXPECT_EQ(f.provenance()->params, m.provenance()->params);
+  EXPECT_EQ(f.provenance()->date, m.provenance()->date);
+  EXPECT_EQ(m.file_size(), bytes.size());
+  qv::Vector a, b;
+  while (f.next(a)) {
+    ASSERT_TRUE(m.next(b));
+    EXPECT_EQ(qv::format_vector_line(a), qv::format_vector_line(b));
+    EXPECT_EQ(f.line(), m.line());
+  }
+  EXPECT_FALSE(m.next(b));
+  EXPECT_EQ(f.count(), 50u);
+  EXPECT_EQ(m.count(), 50u);
+  EXPECT_EQ(m.bytes_read(), bytes.size());
+  try {
+    qv::ResultReader r(qv::InputBuffer{bytes});
+    FAIL() << "a vector file read as results";
+  } catch (const qv::InputError& e) {
+    EXPECT_STREQ(e.what(), "<memory>:1: this is a file of \"vectors\", expected \"results\"");
+  }
+}

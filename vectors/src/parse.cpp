@@ -376,9 +376,28 @@ class FastScan {
 
 // ---- DOM helpers for results and headers -------------------------------------
 
+// nlohmann's DOM builder, with a parse error kept instead of thrown (the
+// same exception object json::parse would throw, so the same message);
+// throwing costs more than parsing a line, and most bad input has one.
+class DomSax : public nlohmann::detail::json_sax_dom_parser<json> {
+ public:
+  explicit DomSax(json& j) : json_sax_dom_parser(j, false) {}
+  template <typename Exception>
+  bool parse_error(std::size_t, const std::string&, const Exception& ex) {
+    what_ = ex.what();
+    return false;
+  }
+  const std::string& what() const { return what_; }
+
+ private:
+  std::string what_;
+};
+
 std::optional<LineError> dom_parse(std::string_view text, json& j) {
   try {
-    j = json::parse(text.begin(), text.end());
+    DomSax sax(j);
+    if (!json::sax_parse(text.begin(), text.end(), &sax, json::input_format_t::json, true))
+      return syntax_error(sax.what());
   } catch (const json::exception& e) {
     return syntax_error(e.what());
   }

@@ -36,18 +36,34 @@ LineReader::LineReader(std::string path, std::string kind)
   read_header();
 }
 
+LineReader::LineReader(InputBuffer buffer, std::string kind)
+    : path_(std::move(buffer.name)), kind_(std::move(kind)), in_memory_(true), mem_(buffer.data) {
+  file_size_ = mem_.size();
+  read_header();
+}
+
 void LineReader::fail(const std::string& message) const { throw InputError(path_, line_no_, message); }
 
 bool LineReader::read_raw_line() {
-  if (!std::getline(in_, buf_)) {
+  if (in_memory_) {
+    // std::getline's rule: a line ends at '\n' or at the end of the bytes;
+    // nothing left is the end (a final '\n' opens no empty line).
+    if (mem_.empty()) return false;
+    const std::size_t nl = mem_.find('\n');
+    unterminated_ = nl == std::string_view::npos;
+    const std::size_t len = unterminated_ ? mem_.size() : nl;
+    buf_.assign(mem_.data(), len);
+    mem_.remove_prefix(unterminated_ ? len : len + 1);
+  } else if (!std::getline(in_, buf_)) {
     if (in_.bad()) {
       line_no_ = raw_line_ + 1;
       fail("read error");
     }
     return false;
+  } else {
+    unterminated_ = in_.eof();
   }
   ++raw_line_;
-  unterminated_ = in_.eof();
   bytes_read_ += buf_.size() + (unterminated_ ? 0 : 1);
   if (!buf_.empty() && buf_.back() == '\r') buf_.pop_back();
   return true;

@@ -8,7 +8,8 @@
 //    encoding, so files round-trip bit for bit; readers also accept JSON
 //    numbers (rounded to the nearest binary32).
 //  - Readers stream: one line in memory at a time (plus the ids seen, for the
-//    duplicate check).
+//    duplicate check). They read a file, or the bytes of a whole file held in
+//    memory (InputBuffer): one line loop and one parser for both.
 //  - Every problem with an input file is an InputError "FILE:LINE: what".
 //  - Writers go through AtomicWriter: the output appears complete or not at all.
 #pragma once
@@ -146,12 +147,22 @@ void parse_result_line(std::string_view text, Result& out, const std::string& fi
 
 // ---- Readers ---------------------------------------------------------------
 
+// The bytes of a whole file, in memory, for a reader, and the name its errors
+// give ("NAME:LINE: message"). The bytes are not copied: they must outlive
+// the reader.
+struct InputBuffer {
+  std::string_view data;
+  std::string name = "<memory>";
+};
+
 // Common part of the readers: the line loop, the header, blank lines, the
 // last-line rule, duplicate ids.
 class LineReader {
  public:
   // kind: "vectors" or "results"; a header naming the other kind is an error.
   LineReader(std::string path, std::string kind);
+  // Reads buffer.data as the file named buffer.name (path() is that name).
+  LineReader(InputBuffer buffer, std::string kind);
   LineReader(const LineReader&) = delete;
   LineReader& operator=(const LineReader&) = delete;
 
@@ -187,7 +198,9 @@ class LineReader {
 
   std::string path_;
   std::string kind_;
-  std::ifstream in_;
+  bool in_memory_ = false;
+  std::string_view mem_;     // in memory: the bytes not read yet
+  std::ifstream in_;         // from a file
   std::unique_ptr<char[]> stream_buf_;
   std::string buf_;
   bool pending_ = false;  // buf_ holds a line read ahead (line 1 without a header)
@@ -206,6 +219,7 @@ class LineReader {
 class VectorReader : public LineReader {
  public:
   explicit VectorReader(std::string path) : LineReader(std::move(path), "vectors") {}
+  explicit VectorReader(InputBuffer buffer) : LineReader(std::move(buffer), "vectors") {}
   // Reads the next vector into v; false at the end. Throws InputError.
   bool next(Vector& v);
 };
@@ -215,6 +229,7 @@ class VectorReader : public LineReader {
 class ResultReader : public LineReader {
  public:
   explicit ResultReader(std::string path) : LineReader(std::move(path), "results") {}
+  explicit ResultReader(InputBuffer buffer) : LineReader(std::move(buffer), "results") {}
   bool next(Result& r);
 };
 
