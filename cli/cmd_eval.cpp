@@ -19,6 +19,7 @@
 #include "quadcheck/oracle/oracle.hpp"
 #include "quadcheck/vectors/digest.hpp"
 #include "quadcheck/vectors/io.hpp"
+#include "quadcheck/vectors/shard.hpp"
 
 namespace quadcheck::cli {
 namespace {
@@ -85,6 +86,7 @@ struct EvalArgs {
   std::string profile = std::string(core::default_profile().name);
   std::string engine = "batch";  // core backend: batch (SIMD) or scalar; the words are the same
   unsigned threads = 1;
+  std::string shard;  // "K/N": only shard K of N of the input (vectors/shard.hpp); empty: all
 };
 
 // Vectors evaluated per block by the batch core.
@@ -101,6 +103,23 @@ int run_eval(const EvalArgs& a) {
   const EvalFn eval = be->make(setup);
 
   qv::VectorReader reader(a.in);
+  // The shard the results hold: --shard of a whole set, or the input's own
+  // (a file written by gen --shard), never both.
+  qv::Shard shard;
+  try {
+    shard = qv::shard_of(reader.provenance());
+  } catch (const std::invalid_argument& e) {
+    throw qv::InputError(a.in, 1, e.what());
+  }
+  qv::Shard pick;  // the positions of this file evaluated
+  if (!a.shard.empty()) {
+    const auto s = qv::parse_shard(a.shard);
+    if (!s) throw std::runtime_error("quadcheck eval: bad --shard \"" + a.shard + "\" (K/N with 1 <= K <= N)");
+    if (!shard.whole())
+      throw qv::InputError(a.in, 1, "the file is already shard " + shard.text() + " of a set; --shard " + a.shard +
+                                        " splits whole sets only");
+    shard = pick = *s;
+  }
   nlohmann::ordered_json params;
   params["input"] = a.in;
   params["input_digest"] = qv::file_digest(a.in);
@@ -113,7 +132,14 @@ int run_eval(const EvalArgs& a) {
     params["input_generator"] = p->generator;
     params["input_date"] = p->date;
   }
+  if (!shard.whole()) params["shard"] = shard.text();
   qv::ResultWriter writer(a.out, qv::make_provenance("results", "quadcheck eval", seed, params.dump()));
+  std::uint64_t pos = 0;  // of the next vector in the input
+  auto next = [&](qv::Vector& into) {
+    while (reader.next(into))
+      if (pick.holds(pos++)) return true;
+    return false;
+  };
 
   Progress progress("eval", "vectors");
   qv::Vector v;
@@ -133,7 +159,7 @@ int run_eval(const EvalArgs& a) {
     bool more = true;
     while (more) {
       block.clear();
-      while (block.size() < kBlock && (more = reader.next(v))) block.push_back(std::move(v));
+      while (block.size() < kBlock && (more = next(v))) block.push_back(std::move(v));
       in.clear();
       for (const auto& b : block) in.push_back(b.input());
       out.resize(in.size());
@@ -150,7 +176,7 @@ int run_eval(const EvalArgs& a) {
     writer.commit();
     return kExitOk;
   }
-  while (reader.next(v)) {
+  while (next(v)) {
     r.id = v.id;
     eval(v, r);
     writer.write(r);
@@ -192,6 +218,10 @@ void register_eval(CLI::App& app) {
                   "file does not depend on it")
       ->check(CLI::Range(1u, 256u))
       ->capture_default_str();
+  cmd->add_option("--shard", args->shard,
+                  "Evaluate only shard K of N (K/N) of a whole vector set: the vectors at positions p with "
+                  "p % N == K - 1, recorded in the header (judge --shard K/N pairs them with the vectors); "
+                  "a file written by gen --shard is evaluated whole and keeps its shard");
   cmd->footer("Backends:" + backends + "\nProfile presets (the first is the default):" + presets +
               "\nExit status 0 when every vector was evaluated; 2 on bad input (one line FILE:LINE: what) "
               "with no output file written.");

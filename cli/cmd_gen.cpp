@@ -8,6 +8,7 @@
 #include "quadcheck/gate/gate_set.hpp"
 #include "quadcheck/vectors/generate.hpp"
 #include "quadcheck/vectors/io.hpp"
+#include "quadcheck/vectors/shard.hpp"
 
 namespace quadcheck::cli {
 namespace {
@@ -17,6 +18,7 @@ struct GenArgs {
   std::uint64_t seed = 1;
   std::string family = "default";
   std::string set;  // --set gate: the gate set (gate/gate_set.hpp)
+  std::string shard;  // "K/N": only shard K of N (vectors/shard.hpp); empty: all
   std::string rays = "camera";
   std::int64_t count = 400;
   int quads_per_vector = 1;
@@ -27,13 +29,22 @@ struct GenArgs {
 
 int run_gen(const GenArgs& a) {
   namespace qv = quadcheck::vectors;
+  qv::Shard shard;
+  if (!a.shard.empty()) {
+    const auto s = qv::parse_shard(a.shard);
+    if (!s) throw std::runtime_error("quadcheck gen: bad --shard \"" + a.shard + "\" (K/N with 1 <= K <= N)");
+    shard = *s;
+  }
+  std::uint64_t pos = 0;  // in the whole set
   if (!a.set.empty()) {
     if (a.set != "gate") throw std::runtime_error("quadcheck gen: unknown set \"" + a.set + "\" (known: gate)");
     if (a.surface_options_given || a.family != "default")
       throw std::runtime_error("quadcheck gen: --set gate takes only --out and --seed");
     const gate::GateSet set = gate::make_gate_set(a.seed);
-    qv::VectorWriter w(a.out, qv::make_provenance("vectors", "gate", a.seed, gate::gate_set_params_json(set, a.seed)));
-    for (const auto& v : set.vectors) w.write(v);
+    qv::VectorWriter w(a.out, qv::make_provenance("vectors", "gate", a.seed,
+                                                  qv::with_shard(gate::gate_set_params_json(set, a.seed), shard)));
+    for (const auto& v : set.vectors)
+      if (shard.holds(pos++)) w.write(v);
     w.commit();
     return kExitOk;
   }
@@ -59,10 +70,12 @@ int run_gen(const GenArgs& a) {
   opt.scale = a.scale;
   opt.width = a.width;
   opt.height = a.height;
-  const auto prov = qv::make_provenance("vectors", std::string(fam->name), a.seed, fam->params_json(opt));
+  const auto prov =
+      qv::make_provenance("vectors", std::string(fam->name), a.seed, qv::with_shard(fam->params_json(opt), shard));
   qv::VectorWriter w(a.out, prov);
   Progress progress("gen", "vectors");
   fam->generate(opt, [&](const qv::Vector& v) {
+    if (!shard.holds(pos++)) return;
     w.write(v);
     progress.update(w.count());
   });
@@ -91,6 +104,10 @@ void register_gen(CLI::App& app) {
   cmd->add_option("--family", args->family, "Generator family (see below)")->capture_default_str();
   cmd->add_option("--set", args->set,
                   "gate: the release gate set (deterministic, seeded, at most 20000 vectors; docs/gate.md)");
+  cmd->add_option("--shard", args->shard,
+                  "Write only shard K of N (K/N): the vectors at positions p with p % N == K - 1 of the "
+                  "whole set, recorded in the header; eval and judge then know each vector's position "
+                  "and `quadcheck merge` adds the shards' judge summaries");
   CLI::Option* opts[] = {
       cmd->add_option("--rays", args->rays, "Ray kind (see below)")->capture_default_str(),
       cmd->add_option("--count", args->count, "Number of vectors")->capture_default_str(),

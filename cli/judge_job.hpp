@@ -2,13 +2,13 @@
 // `judge` and `campaign` (the job itself: judge/, quadcheck::judge).
 #pragma once
 
-#include <charconv>
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
 
 #include "quadcheck/judge/judge.hpp"
+#include "quadcheck/vectors/shard.hpp"
 
 namespace quadcheck::cli {
 
@@ -34,15 +34,11 @@ void print_judge_table(const judge::Summary& s);
 // Warnings on stderr for unexplained vectors and bound bugs; the exit status.
 int judge_exit_status(const JudgeArgs& a, const judge::Summary& s);
 
-// "K/N" with 1 <= K <= N.
+// "K/N" with 1 <= K <= N (vectors/shard.hpp).
 inline bool parse_shard(std::string_view s, std::uint64_t* k, std::uint64_t* n) {
-  const auto slash = s.find('/');
-  if (slash == std::string_view::npos) return false;
-  auto num = [](std::string_view t, std::uint64_t* v) {
-    const auto r = std::from_chars(t.data(), t.data() + t.size(), *v);
-    return !t.empty() && r.ec == std::errc{} && r.ptr == t.data() + t.size();
-  };
-  return num(s.substr(0, slash), k) && num(s.substr(slash + 1), n) && *k >= 1 && *k <= *n;
+  const auto sh = vectors::parse_shard(s);
+  if (sh) *k = sh->k, *n = sh->n;
+  return sh.has_value();
 }
 
 }  // namespace quadcheck::cli

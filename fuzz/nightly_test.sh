@@ -39,8 +39,12 @@ check_corpus() {  # every corpus file is complete: its name is the SHA-1 of its 
   echo "$n"
 }
 
-echo "-- 1. a night with planted failures"
+echo "-- 1. a night with planted failures (profile_spec: rounds until 300000 executions)"
+export QUADCHECK_NIGHTLY_PARSER_SECONDS=3 QUADCHECK_NIGHTLY_PARSER_EXECS=300000 QUADCHECK_NIGHTLY_PARSER_MAX_SECONDS=200
 night 10 "$D/run1.log" profile_spec nightly_selftest
+# Later nights: one round of QUADCHECK_NIGHTLY_SECONDS (a budget of 1).
+export QUADCHECK_NIGHTLY_PARSER_EXECS=1
+unset QUADCHECK_NIGHTLY_PARSER_SECONDS QUADCHECK_NIGHTLY_PARSER_MAX_SECONDS
 [ "$rc" -eq 1 ] || fail "expected exit 1 (new findings), got $rc"
 night=$(ls "$D/state/nights" | head -n1)
 S="$D/state/nights/$night/summary.json"
@@ -48,7 +52,8 @@ S="$D/state/nights/$night/summary.json"
 [ ! -e "$D/state/current" ] || fail "the night is still marked in progress"
 jq -e '.targets | length == 2' "$S" >/dev/null || fail "summary does not list both targets"
 jq -e '.targets[] | select(.target == "profile_spec") | .executions > 1000 and .execs_per_sec > 0 and .coverage > 0
-       and .features > 0 and .corpus_after > 0 and .parser_budget_execs == 10000000' "$S" >/dev/null ||
+       and .features > 0 and .corpus_after > 0 and .parser_budget_execs == 300000
+       and .executions >= 300000 and .parser_budget_met' "$S" >/dev/null ||
   fail "profile_spec: missing executions, coverage or features: $(jq -c '.targets[0]' "$S")"
 jq -e '[.targets[] | select(.target == "nightly_selftest") | .new_findings[].check] | sort ==
        ["planted check A", "planted check B at N"]' "$S" >/dev/null ||

@@ -15,8 +15,13 @@
 #   QUADCHECK_NIGHTLY_SECONDS  seconds per target, default 3600
 #   QUADCHECK_NIGHTLY_PARSER_SECONDS  seconds for the parser targets
 #                              (vector_reader, profile_spec), default the same
-#   QUADCHECK_NIGHTLY_PARSER_EXECS    executions a parser target should reach
-#                              (reported as budget_met), default 10000000
+#   QUADCHECK_NIGHTLY_PARSER_EXECS    executions a parser target must reach
+#                              (issue 15's budget), default 10000000: below it
+#                              after QUADCHECK_NIGHTLY_PARSER_SECONDS, further
+#                              rounds run, sized by the measured execs/s, up to
+#                              QUADCHECK_NIGHTLY_PARSER_MAX_SECONDS in all
+#                              (default 4 x the parser seconds); the summary
+#                              says whether it was met (parser_budget_met)
 #   QUADCHECK_NIGHTLY_FORK     libFuzzer -fork=N workers, default nproc; 0 runs
 #                              one process (which stops at the first finding)
 #   QUADCHECK_NIGHTLY_BUILD    the libFuzzer build directory, default build/fuzz;
@@ -50,6 +55,7 @@ D=$(cd "$QUADCHECK_NIGHTLY_DIR" && pwd)
 seconds=${QUADCHECK_NIGHTLY_SECONDS:-3600}
 parser_seconds=${QUADCHECK_NIGHTLY_PARSER_SECONDS:-$seconds}
 parser_execs=${QUADCHECK_NIGHTLY_PARSER_EXECS:-10000000}
+parser_max_seconds=${QUADCHECK_NIGHTLY_PARSER_MAX_SECONDS:-$((4 * parser_seconds))}
 fork=${QUADCHECK_NIGHTLY_FORK:-$(nproc)}
 build=${QUADCHECK_NIGHTLY_BUILD:-build/fuzz}
 regressions=${QUADCHECK_NIGHTLY_REGRESSIONS:-fuzz/regressions}
@@ -230,11 +236,39 @@ for t in "${targets[@]}"; do
   echo "== nightly: $t for ${secs}s (corpus $before inputs, fork ${fork}) =="
   log="$night/logs/$t.log"
   start=$(date +%s)
-  set +e
-  "$exe" "${mode[@]}" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-    -artifact_prefix="$D/artifacts/$t/" "${dict[@]}" "$D/work/$t" "$D/corpus/$t" "fuzz/corpus/$t" >"$log" 2>&1
-  rc=$?
-  set -e
+  # A parser target runs in rounds until it has QUADCHECK_NIGHTLY_PARSER_EXECS
+  # executions: after each round below the budget, another round of the time
+  # the rest needs at the round's own execs/s (plus 10%), never past
+  # QUADCHECK_NIGHTLY_PARSER_MAX_SECONDS in all. Other targets: one round.
+  execs=0
+  round=0
+  : >"$log"
+  while :; do
+    round=$((round + 1))
+    rstart=$(date +%s)
+    set +e
+    "$exe" "${mode[@]}" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+      -artifact_prefix="$D/artifacts/$t/" "${dict[@]}" "$D/work/$t" "$D/corpus/$t" "fuzz/corpus/$t" >"$log.round" 2>&1
+    rc=$?
+    set -e
+    relapsed=$(( $(date +%s) - rstart ))
+    # The round's executions: the last status line "#N ..." (one process or fork mode).
+    rexecs=$(grep -oE '^#[0-9]+' "$log.round" | tr -d '#' | sort -n | tail -n1 || true)
+    rexecs=${rexecs:-0}
+    execs=$((execs + rexecs))
+    { echo "== round $round: ${secs}s asked, ${relapsed}s, $rexecs executions =="; cat "$log.round"; } >>"$log"
+    is_parser "$t" || break
+    [ "$fork" -gt 0 ] || [ "$rc" -eq 0 ] || break  # one process stops at a finding
+    [ "$execs" -lt "$parser_execs" ] || break
+    spent=$(( $(date +%s) - start ))
+    [ "$spent" -lt "$parser_max_seconds" ] && [ "$rexecs" -gt 0 ] || break
+    rate=$(( rexecs / (relapsed > 0 ? relapsed : 1) ))
+    [ "$rate" -gt 0 ] || rate=1
+    secs=$(( (parser_execs - execs) * 11 / 10 / rate + 1 ))
+    [ "$secs" -le $((parser_max_seconds - spent)) ] || secs=$((parser_max_seconds - spent))
+    echo "   $t: $execs of $parser_execs executions after round $round; another ${secs}s"
+  done
+  rm -f "$log.round"
   elapsed=$(( $(date +%s) - start ))
   merge "$t" "$exe" >>"$added"
   after=$(find "$D/corpus/$t" -type f | wc -l)
@@ -244,8 +278,7 @@ for t in "${targets[@]}"; do
   findings=$(triage "$t" "$exe" | jq -s '.')
   n_new=$(echo "$findings" | jq '[.[] | select(.new)] | length')
   new_findings=$((new_findings + n_new))
-  # The last status line: "#N ... cov: C ft: F" (one process) or "#N: cov: C ft: F" (fork mode).
-  execs=$(grep -oE '^#[0-9]+' "$log" | tr -d '#' | sort -n | tail -n1 || true)
+  # The last status line (of the last round): "#N ... cov: C ft: F" (one process) or "#N: cov: C ft: F" (fork mode).
   status=$(grep -E '^#[0-9]+.*cov: [0-9]+ ft: [0-9]+' "$log" | tail -n1 || true)
   cov=$(echo "$status" | sed -nE 's/.*cov: ([0-9]+).*/\1/p')
   ft=$(echo "$status" | sed -nE 's/.*ft: ([0-9]+).*/\1/p')

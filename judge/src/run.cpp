@@ -20,6 +20,7 @@
 #include "brief.hpp"
 #include "quadcheck/judge/judge.hpp"
 #include "quadcheck/vectors/io.hpp"
+#include "quadcheck/vectors/shard.hpp"
 
 namespace quadcheck::judge {
 namespace {
@@ -132,6 +133,26 @@ Summary judge_files(const FileJob& job) {
 
   qv::VectorReader vin(in);
   qv::ResultReader rin(res);
+  // Shards (vectors/shard.hpp): a vector file written by gen --shard holds
+  // one shard of a set (its vectors' positions in the set follow from it);
+  // results written by eval --shard of a whole set hold only that shard's
+  // results, paired with the shard's vectors (judge --shard, the same K/N).
+  auto shard_of = [](const qv::LineReader& r) {
+    try {
+      return qv::shard_of(r.provenance());
+    } catch (const std::invalid_argument& e) {
+      throw qv::InputError(r.path(), 1, e.what());
+    }
+  };
+  const qv::Shard vshard = shard_of(vin), rshard = shard_of(rin), jshard{job.shard_k, job.shard_n};
+  if (!vshard.whole() && !jshard.whole())
+    throw qv::InputError(in, 1, "the file is already shard " + vshard.text() + " of a set; judge it without --shard");
+  if (!rshard.whole() && rshard != vshard && rshard != jshard)
+    throw qv::InputError(res, 1, "the results hold shard " + rshard.text() + " of a set, but the vectors are " +
+                                     (vshard.whole() ? "a whole set" : "shard " + vshard.text()) +
+                                     (jshard.whole() ? "" : " judged as shard " + jshard.text()) +
+                                     (vshard.whole() && jshard.whole() ? " (judge --shard " + rshard.text() + ")" : ""));
+  const bool sparse = !jshard.whole() && rshard == jshard;  // results of the judged shard only
   const std::string sidecar = summary_path(job.judgements_file);
 
   Summary summary;
@@ -158,7 +179,8 @@ Summary judge_files(const FileJob& job) {
   qo::reset_counters();
   qo::Options o = oracle_options(core::Profile{}, opt.bound_method);
   params["bound_method"] = qo::method_name(opt.bound_method);
-  if (job.shard_n > 1) params["shard"] = std::to_string(job.shard_k) + "/" + std::to_string(job.shard_n);
+  if (!jshard.whole()) params["shard"] = jshard.text();
+  if (!vshard.whole()) params["shard"] = vshard.text();
   std::vector<Item> batches[2] = {std::vector<Item>(opt.batch), std::vector<Item>(opt.batch)};
   bool vectors_done = false;
   std::uint64_t pos = 0;  // of the next vector in the file
@@ -170,6 +192,8 @@ Summary judge_files(const FileJob& job) {
         vectors_done = true;
         return n;
       }
+      const std::uint64_t at = vshard.position(pos++);  // in the whole set
+      if (sparse && !jshard.holds(at)) continue;        // another shard's, without a result here
       if (!rin.next(it.r)) {
         throw qv::InputError(res, rin.line(),
                              "the results end after " + std::to_string(rin.count()) + " but vector '" + it.v.id +
@@ -180,7 +204,7 @@ Summary judge_files(const FileJob& job) {
                              "result id '" + it.r.id + "' does not match vector '" + it.v.id + "' (" + in + ":" +
                                  std::to_string(vin.line()) + ")");
       }
-      it.pos = pos++;
+      it.pos = at;
       if (result_profile_line == 0) {
         result_profile = it.r.profile;
         result_profile_line = rin.line();
@@ -210,7 +234,7 @@ Summary judge_files(const FileJob& job) {
                                  std::to_string(result_profile_line) +
                                  "); pass --profile to judge them all under one");
       }
-      if (it.pos % job.shard_n != job.shard_k - 1) continue;  // another shard's
+      if (!jshard.holds(it.pos)) continue;  // another shard's
       ++n;
     }
     return n;

@@ -693,6 +693,61 @@ TEST(Judge, ShardsMergeToTheUnshardedSummary) {
                                    dir.file("bad.json") + "'");
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("only runs of one job merge"), std::string::npos) << bad.err;
+
+  // gen --shard and eval --shard: the three shards partition the set (the
+  // whole set's lines, each once, in order), and both sharded pipelines (gen
+  // --shard, eval, judge; eval --shard of the whole set, judge --shard) merge
+  // to the unsharded summary.
+  auto body = [&](const std::string& path) {  // the record lines, without the header
+    std::vector<std::string> lines;
+    std::istringstream in(read_file(path));
+    std::string line;
+    for (std::getline(in, line); std::getline(in, line);) lines.push_back(line);
+    return lines;
+  };
+  const std::vector<std::string> whole = body(v);
+  std::vector<int> seen(whole.size(), 0);
+  std::string gen_shards, eval_shards;
+  for (int k = 1; k <= 3; ++k) {
+    const std::string ks = std::to_string(k), sh = " --shard " + ks + "/3";
+    const std::string vk = dir.file("v" + ks + ".jsonl"), rk = dir.file("r" + ks + ".jsonl");
+    const std::string ek = dir.file("e" + ks + ".jsonl");
+    ASSERT_EQ(run_qc(dir, "gen --out '" + vk + "'" + sh).status, 0);
+    const std::vector<std::string> part = body(vk);
+    for (std::size_t i = 0; i < part.size(); ++i) {
+      const std::size_t at = i * 3 + static_cast<std::size_t>(k - 1);
+      ASSERT_LT(at, whole.size());
+      EXPECT_EQ(part[i], whole[at]) << "shard " << k << " vector " << i;
+      ++seen[at];
+    }
+    ASSERT_EQ(run_qc(dir, "eval -i '" + vk + "' -o '" + rk + "' --backend core").status, 0);
+    const Proc jg = run_qc(dir, "judge -i '" + vk + "' -r '" + rk + "' -o '" + dir.file("g" + ks + ".jsonl") + "'");
+    ASSERT_EQ(jg.status, 0) << jg.err;
+    gen_shards += " '" + qj_summary(dir.file("g" + ks + ".jsonl")) + "'";
+    ASSERT_EQ(run_qc(dir, "eval -i '" + v + "' -o '" + ek + "' --backend core" + sh).status, 0);
+    EXPECT_EQ(body(ek), body(rk)) << "eval --shard of the whole set differs from eval of gen --shard";
+    const Proc je = run_qc(dir, "judge -i '" + v + "' -r '" + ek + "' -o '" + dir.file("h" + ks + ".jsonl") + "'" + sh);
+    ASSERT_EQ(je.status, 0) << je.err;
+    eval_shards += " '" + qj_summary(dir.file("h" + ks + ".jsonl")) + "'";
+  }
+  for (std::size_t i = 0; i < seen.size(); ++i) EXPECT_EQ(seen[i], 1) << "vector " << i << " in " << seen[i] << " shards";
+  for (const std::string& set : {gen_shards, eval_shards}) {
+    const Proc mm = run_qc(dir, "merge" + set + " --out '" + dir.file("m.json") + "'");
+    ASSERT_EQ(mm.status, 0) << mm.err;
+    EXPECT_EQ(load(dir.file("m.json")), all) << set;
+  }
+  // A shard of a shard, results of one shard judged as another or whole, a bad K/N: bad input.
+  EXPECT_EQ(run_qc(dir, "eval -i '" + dir.file("v1.jsonl") + "' -o '" + dir.file("x.jsonl") + "' --shard 1/3").status, 2);
+  EXPECT_EQ(run_qc(dir, "judge -i '" + dir.file("v1.jsonl") + "' -r '" + dir.file("r1.jsonl") + "' -o '" +
+                            dir.file("x.jsonl") + "' --shard 1/3").status, 2);
+  const Proc wrong = run_qc(dir, "judge -i '" + v + "' -r '" + dir.file("e1.jsonl") + "' -o '" + dir.file("x.jsonl") + "'");
+  EXPECT_EQ(wrong.status, 2);
+  EXPECT_NE(wrong.err.find("e1.jsonl:1: the results hold shard 1/3 of a set"), std::string::npos) << wrong.err;
+  EXPECT_EQ(run_qc(dir, "judge -i '" + v + "' -r '" + dir.file("e1.jsonl") + "' -o '" + dir.file("x.jsonl") +
+                            "' --shard 2/3").status, 2);
+  EXPECT_EQ(run_qc(dir, "gen --out '" + dir.file("x.jsonl") + "' --shard 0/3").status, 2);
+  EXPECT_EQ(run_qc(dir, "eval -i '" + v + "' -o '" + dir.file("x.jsonl") + "' --shard 3").status, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.jsonl")));
 }
 
 TEST(Judge, BadInputExitsTwoWithFileLineAndNoOutput) {
