@@ -8,6 +8,7 @@
 
 #include "quadcheck/core/float_bits.hpp"
 #include "quadcheck/vectors/io.hpp"
+#include "quadcheck/vectors/shard.hpp"
 #include "test_util.hpp"
 
 namespace qv = quadcheck::vectors;
@@ -192,4 +193,25 @@ TEST(VectorReader, ReadsFromMemoryAsFromTheFile) {
   } catch (const qv::InputError& e) {
     EXPECT_STREQ(e.what(), "<memory>:1: this is a file of \"vectors\", expected \"results\"");
   }
+}
+
+// Shards (vectors/shard.hpp): K/N parsing, the partition, the header key.
+TEST(Shard, ParsePartitionAndHeader) {
+  EXPECT_EQ(qv::parse_shard("2/3"), (qv::Shard{2, 3}));
+  for (const char* bad : {"0/3", "4/3", "3", "/3", "1/", " 1/3", "1/3 ", "-1/3", "1/0", "a/b", "1//3"})
+    EXPECT_FALSE(qv::parse_shard(bad).has_value()) << bad;
+  std::vector<int> in(30, 0);
+  for (std::uint64_t k = 1; k <= 3; ++k) {
+    const qv::Shard s{k, 3};
+    for (std::uint64_t p = 0; p < in.size(); ++p) in[p] += s.holds(p);
+    for (std::uint64_t i = 0; i < 10; ++i) EXPECT_TRUE(s.holds(s.position(i)));
+  }
+  for (int c : in) EXPECT_EQ(c, 1);
+  EXPECT_EQ(qv::with_shard(R"({"a":1})", qv::Shard{}), R"({"a":1})");
+  EXPECT_EQ(qv::with_shard(R"({"a":1})", qv::Shard{2, 5}), R"({"a":1,"shard":"2/5"})");
+  qv::Provenance p = qv::make_provenance("vectors", "t", 0, qv::with_shard("{}", qv::Shard{2, 5}));
+  EXPECT_EQ(qv::shard_of(p), (qv::Shard{2, 5}));
+  EXPECT_TRUE(qv::shard_of(std::nullopt).whole());
+  p.params = R"({"shard":"6/5"})";
+  EXPECT_THROW(qv::shard_of(p), std::invalid_argument);
 }
