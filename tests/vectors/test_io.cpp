@@ -8,6 +8,7 @@
 
 #include "quadcheck/core/float_bits.hpp"
 #include "quadcheck/vectors/io.hpp"
+#include "quadcheck/vectors/shard.hpp"
 #include "test_util.hpp"
 
 namespace qv = quadcheck::vectors;
@@ -147,4 +148,70 @@ TEST(VectorReader, StreamsALargeFile) {
   EXPECT_EQ(r.bytes_read(), size);
   // One line is ~300 bytes; the buffer never holds more than a line or so.
   EXPECT_LT(max_capacity, 4096u);
+}
+
+// The in-memory reader (InputBuffer) reads the bytes of a written file as the
+// file reader does: same provenance, records (by encoding), lines and count;
+// its errors name the buffer.
+TEST(VectorReader, ReadsFromMemoryAsFromTheFile) {
+  TempDir dir;
+  const std::string path = dir.file("v.jsonl");
+  {
+    qv::VectorWriter w(path, qv::make_provenance("vectors", "test", 7, R"({"k":1})"));
+    qv::Vector v;
+    v.num_quads = 2;
+    v.quads.resize(2);
+    for (std::size_t k = 0; k < 50; ++k) {
+      v.id = "m" + std::to_string(k);
+      v.quads[k % 2][k % 10] = -static_cast<float>(k) / 3.0F;
+      v.ray.direction[k % 3] = quadcheck::core::from_bits(0x7FC00001u + static_cast<std::uint32_t>(k));
+      w.write(v);
+    }
+    w.commit();
+  }
+  const std::string bytes = read_file(path);
+  qv::VectorReader f(path);
+  qv::VectorReader m(qv::InputBuffer{bytes, "mem.jsonl"});
+  EXPECT_EQ(m.path(), "mem.jsonl");
+  ASSERT_TRUE(f.provenance() && m.provenance());
+  EXPECT_EQ(f.provenance()->params, m.provenance()->params);
+  EXPECT_EQ(f.provenance()->date, m.provenance()->date);
+  EXPECT_EQ(m.file_size(), bytes.size());
+  qv::Vector a, b;
+  while (f.next(a)) {
+    ASSERT_TRUE(m.next(b));
+    EXPECT_EQ(qv::format_vector_line(a), qv::format_vector_line(b));
+    EXPECT_EQ(f.line(), m.line());
+  }
+  EXPECT_FALSE(m.next(b));
+  EXPECT_EQ(f.count(), 50u);
+  EXPECT_EQ(m.count(), 50u);
+  EXPECT_EQ(m.bytes_read(), bytes.size());
+  try {
+    qv::ResultReader r(qv::InputBuffer{bytes});
+    FAIL() << "a vector file read as results";
+  } catch (const qv::InputError& e) {
+    EXPECT_STREQ(e.what(), "<memory>:1: this is a file of \"vectors\", expected \"results\"");
+  }
+}
+
+// Shards (vectors/shard.hpp): K/N parsing, the partition, the header key.
+TEST(Shard, ParsePartitionAndHeader) {
+  EXPECT_EQ(qv::parse_shard("2/3"), (qv::Shard{2, 3}));
+  for (const char* bad : {"0/3", "4/3", "3", "/3", "1/", " 1/3", "1/3 ", "-1/3", "1/0", "a/b", "1//3"})
+    EXPECT_FALSE(qv::parse_shard(bad).has_value()) << bad;
+  std::vector<int> in(30, 0);
+  for (std::uint64_t k = 1; k <= 3; ++k) {
+    const qv::Shard s{k, 3};
+    for (std::uint64_t p = 0; p < in.size(); ++p) in[p] += s.holds(p);
+    for (std::uint64_t i = 0; i < 10; ++i) EXPECT_TRUE(s.holds(s.position(i)));
+  }
+  for (int c : in) EXPECT_EQ(c, 1);
+  EXPECT_EQ(qv::with_shard(R"({"a":1})", qv::Shard{}), R"({"a":1})");
+  EXPECT_EQ(qv::with_shard(R"({"a":1})", qv::Shard{2, 5}), R"({"a":1,"shard":"2/5"})");
+  qv::Provenance p = qv::make_provenance("vectors", "t", 0, qv::with_shard("{}", qv::Shard{2, 5}));
+  EXPECT_EQ(qv::shard_of(p), (qv::Shard{2, 5}));
+  EXPECT_TRUE(qv::shard_of(std::nullopt).whole());
+  p.params = R"({"shard":"6/5"})";
+  EXPECT_THROW(qv::shard_of(p), std::invalid_argument);
 }
