@@ -30,6 +30,7 @@ add_subdirectory(oracle)
 add_subdirectory(hw)
 add_subdirectory(reports)
 add_subdirectory(sweep)
+add_subdirectory(render)
 add_subdirectory(cli)
 
 if(QUADCHECK_BUILD_TESTS)

@@ -33,6 +33,7 @@ void register_all(CLI::App& app) {
   register_bounds(app);
   register_report(app);
   register_sweep(app);
+  register_render(app);
 }
 
 }  // namespace quadcheck::cli

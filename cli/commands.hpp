@@ -30,5 +30,6 @@ void register_invsqrt(CLI::App& app);
 void register_bounds(CLI::App& app);
 void register_report(CLI::App& app);
 void register_sweep(CLI::App& app);
+void register_render(CLI::App& app);
 
 }  // namespace quadcheck::cli
