@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -228,4 +229,16 @@ TEST(Render, WritesThePicturesOnePixelPerRay) {
   EXPECT_GT(png_size(dir / "render-error.png").first, 100);
   EXPECT_GT(png_size(dir / "render.png").first, 100);
   fs::remove_all(dir);
+}
+
+TEST(Render, MissingPlottingLibraryLeavesNothing) {
+  const fs::path dir = fs::temp_directory_path() / ("qc-render-noplot-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  qr::Options o;
+  o.width = o.height = 4;
+  const qr::Image img = qr::render(qr::default_scene(), o);
+  ::setenv("QUADCHECK_PYTHON", "/nonexistent/python3", 1);
+  EXPECT_ANY_THROW(qr::write_render(img, "default", dir.string()));
+  ::unsetenv("QUADCHECK_PYTHON");
+  EXPECT_FALSE(fs::exists(dir));
 }
