@@ -33,6 +33,11 @@ void register_all(CLI::App& app) {
   register_bounds(app);
   register_report(app);
   register_sweep(app);
+  register_gate(app);
+  register_identify(app);
+  register_solve(app);
+  register_equiv(app);
+  register_merge(app);
   register_render(app);
 }
 

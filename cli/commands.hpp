@@ -30,6 +30,11 @@ void register_invsqrt(CLI::App& app);
 void register_bounds(CLI::App& app);
 void register_report(CLI::App& app);
 void register_sweep(CLI::App& app);
+void register_gate(CLI::App& app);
+void register_identify(CLI::App& app);
+void register_solve(CLI::App& app);
+void register_equiv(CLI::App& app);
+void register_merge(CLI::App& app);
 void register_render(CLI::App& app);
 
 }  // namespace quadcheck::cli

@@ -1,9 +1,9 @@
 // fuzz/fuzz_batch_diff.cpp - the batch core (core/batch.hpp) against the
 // scalar model, word for word.
 //
-// Feeds: one byte choosing an extra profile (fuzz_input.hpp's pick_profile,
+// Feeds: one byte choosing an extra profile (vectors/from_bytes.hpp's pick_profile,
 // which may read a 32-bit `beyond`), one kernel input decoded by
-// fuzz_input.hpp (raw bit patterns or the structure-aware builder, up to 50
+// vectors/from_bytes.hpp (raw bit patterns or the structure-aware builder, up to 50
 // quadrics), then one byte per extra ray: further rays from the same origin
 // through the same quadrics, directions stepped by that many ulps.
 //
@@ -21,12 +21,15 @@
 #include <string>
 #include <vector>
 
-#include "fuzz_input.hpp"
+#include "fuzz_check.hpp"
+#include "quadcheck/core/float_bits.hpp"
+#include "quadcheck/vectors/from_bytes.hpp"
 #include "quadcheck/core/batch.hpp"
 
 namespace {
 
 namespace qf = quadcheck::fuzz;
+namespace qb = quadcheck::vectors::bytes;
 namespace core = quadcheck::core;
 
 constexpr const char* kTarget = "fuzz_batch_diff";
@@ -63,22 +66,22 @@ void expect(const char* what, const core::Profile& p, const quadcheck::vectors::
   if (show(want) != show(got))
     qf::fail(kTarget, std::string(what) + " under " + core::to_spec(p) + " on " + core::batch_target() +
                           ", ray " + std::to_string(ray) + "\n  scalar" + show(want) + "\n  batch " + show(got) +
-                          "\n  vector " + qf::describe(v));
+                          "\n  vector " + qb::describe(v));
 }
 
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  qf::Bytes in(data, size);
-  const core::Profile extra = qf::pick_profile(in);
-  const quadcheck::vectors::Vector v = qf::build_vector(in, core::layout::kMaxQuads);
+  qb::Bytes in(data, size);
+  const core::Profile extra = qb::pick_profile(in);
+  const quadcheck::vectors::Vector v = qb::build_vector(in, core::layout::kMaxQuads);
   const core::KernelInput call = v.input();
 
   std::vector<core::KernelInput> run{call};
   for (int k = 0; k < 20 && in.left() > 0; ++k) {
     core::KernelInput c = call;
     const int step = in.s8();
-    for (auto& x : c.ray.direction) x = qf::ulps_away(x, step * (k + 1));
+    for (auto& x : c.ray.direction) x = core::step_ulps(x, step * (k + 1));
     run.push_back(c);
   }
   std::vector<core::Ray> rays;

@@ -2,7 +2,7 @@
 // on adversarial vectors.
 //
 // Feeds: a byte choosing the core profile (the five presets and variants of
-// their options, fuzz_input.hpp pick_profile), then one vector from the
+// their options, vectors/from_bytes.hpp pick_profile), then one vector from the
 // shared builder (raw bit patterns or structured degenerate cases), at most
 // 4 quadrics so that the exact checks stay fast.
 //
@@ -32,7 +32,8 @@
 #include <exception>
 #include <string>
 
-#include "fuzz_input.hpp"
+#include "fuzz_check.hpp"
+#include "quadcheck/vectors/from_bytes.hpp"
 #include "fuzz_mutator.hpp"
 #include "quadcheck/core/kernel.hpp"
 #include "quadcheck/oracle/bounds.hpp"
@@ -41,6 +42,7 @@
 namespace {
 
 namespace qf = quadcheck::fuzz;
+namespace qb = quadcheck::vectors::bytes;
 namespace core = quadcheck::core;
 namespace oracle = quadcheck::oracle;
 using oracle::Class;
@@ -74,11 +76,11 @@ void error_features(const oracle::BoundsCheck& c, const core::Trace& tr) {
     const core::QuadTrace& t = tr.quads[x];
     const float kf[oracle::kQuadFields] = {t.A, t.B, t.C, t.disc, t.ds, t.t0, t.t1};
     for (std::size_t f = 0; f < oracle::kQuadFields; ++f) field(f, kf[f], c.quads[x][f]);
-    note_error(20, qf::bit_bucket(static_cast<double>(qf::ulp_distance(t.A, 0.0F))));
-    if (t.branch != core::Branch::kAZero) note_error(21, qf::bit_bucket(static_cast<double>(qf::ulp_distance(t.disc, 0.0F))));
-    if (c.quads[x][6].defined) note_error(22, qf::bit_bucket(static_cast<double>(qf::ulp_distance(t.t1, core::kEpsilonAsFloat))));
-    if (c.quads[x][5].defined) note_error(23, qf::bit_bucket(static_cast<double>(qf::ulp_distance(t.t0, core::kEpsilonAsFloat))));
-    if (c.quads[x][5].defined) note_error(24, qf::bit_bucket(static_cast<double>(qf::ulp_distance(t.t_final, core::kInitialTFinal))));
+    note_error(20, qf::bit_bucket(static_cast<double>(core::ulp_distance(t.A, 0.0F))));
+    if (t.branch != core::Branch::kAZero) note_error(21, qf::bit_bucket(static_cast<double>(core::ulp_distance(t.disc, 0.0F))));
+    if (c.quads[x][6].defined) note_error(22, qf::bit_bucket(static_cast<double>(core::ulp_distance(t.t1, core::kEpsilonAsFloat))));
+    if (c.quads[x][5].defined) note_error(23, qf::bit_bucket(static_cast<double>(core::ulp_distance(t.t0, core::kEpsilonAsFloat))));
+    if (c.quads[x][5].defined) note_error(24, qf::bit_bucket(static_cast<double>(core::ulp_distance(t.t_final, core::kInitialTFinal))));
   }
   if (!c.same_hit) return;
   field(7, tr.t_final, c.t);
@@ -95,7 +97,7 @@ bool report_classes() {
 
 
 std::string context(const quadcheck::vectors::Vector& v, const core::Profile& p) {
-  return "\n  profile " + core::profile_name(p) + "\n  vector " + qf::describe(v);
+  return "\n  profile " + core::profile_name(p) + "\n  vector " + qb::describe(v);
 }
 
 std::string field_failures(const oracle::BoundsCheck& c) {
@@ -124,9 +126,9 @@ std::string field_failures(const oracle::BoundsCheck& c) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  qf::Bytes in(data, size);
-  const core::Profile prof = qf::pick_profile(in);
-  const quadcheck::vectors::Vector v = qf::build_vector(in, kMaxQuads);
+  qb::Bytes in(data, size);
+  const core::Profile prof = qb::pick_profile(in);
+  const quadcheck::vectors::Vector v = qb::build_vector(in, kMaxQuads);
 
   core::Trace tr;
   const core::Output out = core::evaluate(v.input(), prof, &tr);

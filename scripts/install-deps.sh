@@ -13,6 +13,9 @@ packages=(
   libglm-dev                                 # core/ vector types
   libcli11-dev                               # cli/ (CLI11)
   nlohmann-json3-dev                         # vectors/ (JSON Lines)
+  libssl-dev                                 # vectors/ (SHA-256 digest of vector files)
+  libtomlplusplus-dev                        # gate/ (gate policy files, TOML)
+  libz3-dev                                  # solver/ (z3 C++ API, QF_FP)
   python3                                    # hw/ tests (hw/pynq, compare.py); configure fails without it
   tcl                                        # hw/ tests: tclsh runs csim.tcl in the vitis_hls stand-in
   jq zip unzip                               # scripts/nightly.sh (summaries), fuzz/ossfuzz_test.sh (seed zips)
