@@ -38,7 +38,7 @@ namespace qv = quadcheck::vectors;
 using core::bits;
 using core::from_bits;
 using qv::Coeffs;
-using qv::step_ulps;
+using core::step_ulps;
 using qv::Vector;
 
 const core::Profile kIntended{};
@@ -515,7 +515,7 @@ Vector random_probe(qv::Rng& rng) {
   if (mode >= 3)
     for (auto& d : ray.direction) d = static_cast<float>(std::ldexp(static_cast<double>(d), ray_exp));
   if (mode >= 4 || rng.coin(0.3)) {
-    const auto specials = qv::special_floats();
+    const auto specials = core::special_floats();
     const float s = from_bits(specials[rng.below(specials.size())].bits);
     const std::size_t w = rng.below(16);
     if (w < 6) (w < 3 ? ray.origin[w] : ray.direction[w - 3]) = s;
