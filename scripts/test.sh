@@ -1,13 +1,26 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds quadcheck and runs every test.
-#   bash scripts/test.sh            # release build, every ctest label but nightly
+#   bash scripts/test.sh            # release, clang, matrix, sanitizer and fuzz builds; every ctest label but nightly
 # QUADCHECK_SCALE=100 raises the case counts of property and fuzz-replay tests.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 jobs=$(nproc)
-cmake --preset release >/dev/null
+# The release build (g++ -O3) is the matrix reference (label matrix,
+# docs/builds.md); CI compares the clang preset (clang -O3) and g++ -O0 with
+# it. scripts/nightly-tests.sh runs all six configurations, the tsan preset
+# and the label nightly.
+matrix_configs=${QUADCHECK_MATRIX_CONFIGS:-gcc-O0}
+cmake --preset release -DQUADCHECK_MATRIX_REFERENCE=ON \
+  -DQUADCHECK_MATRIX_BUILDS="clang=$PWD/build/clang;${matrix_configs// /;}" >/dev/null
 cmake --build --preset release -j "$jobs"
+# clang 14, the whole tree with -Werror (a matrix point too; its own ctest run
+# is in scripts/nightly-tests.sh), and the compiler/flags matrix: the
+# `quadcheck` command alone in each extra configuration.
+cmake --preset clang >/dev/null
+cmake --build --preset clang -j "$jobs"
+# shellcheck disable=SC2086
+QUADCHECK_MATRIX_JOBS="$jobs" bash scripts/matrix.sh build $matrix_configs
 # Sanitizer build of the parts that read files and the core: bad input must
 # never crash, and the core has no undefined behaviour of its own.
 cmake --preset asan-ubsan >/dev/null
