@@ -12,6 +12,7 @@
 #include "quadcheck/reports/conditioning.hpp"
 #include "quadcheck/reports/tightness.hpp"
 #include "quadcheck/vectors/random.hpp"
+#include "quadcheck/vectors/stress.hpp"
 #include "quadcheck/vectors/vector.hpp"
 
 namespace quadcheck::sweep {
@@ -21,35 +22,11 @@ namespace qv = quadcheck::vectors;
 namespace qo = quadcheck::oracle;
 using V3 = std::array<double, 3>;
 
-// A random unit vector.
-V3 unit(qv::Rng& r) {
-  for (;;) {
-    V3 w{};
-    double q = 0;
-    for (auto& x : w) x = r.uniform(-1, 1), q += x * x;
-    if (q < 1 && q > 0.01) {
-      for (auto& x : w) x /= std::sqrt(q);
-      return w;
-    }
-  }
-}
-
-// The sphere |p - c|^2 = rad^2 with centre and radius as given.
-qv::Coeffs sphere(const std::array<float, 3>& c, double rad) {
-  const double cc = double(c[0]) * c[0] + double(c[1]) * c[1] + double(c[2]) * c[2];
-  return {1, 0, 0, -c[0], 1, 0, -c[1], 1, -c[2], static_cast<float>(cc - rad * rad)};
-}
-
-qv::Vector one(const qv::Coeffs& q, const V3& o, const V3& d) {
-  qv::Vector v;
-  v.num_quads = 1;
-  v.quads.push_back(q);
-  for (std::size_t i = 0; i < 3; ++i) {
-    v.ray.origin[i] = static_cast<float>(o[i]);
-    v.ray.direction[i] = static_cast<float>(d[i]);
-  }
-  return v;
-}
+// The constructions shared with the bounds' conditioning tests live in
+// vectors/stress.hpp (grazing, distance, double_root and their helpers).
+using qv::stress::random_unit;
+using qv::stress::single;
+using qv::stress::sphere;
 
 // The parameter of point i of n, per kind.
 double parameter(Kind k, int i, int n) {
@@ -69,46 +46,12 @@ double parameter(Kind k, int i, int n) {
 // One vector of kind k at parameter p.
 qv::Vector make(Kind k, double p, qv::Rng& r) {
   switch (k) {
-    case Kind::kGrazing: {
-      // Unit sphere at 0; hit point nv on it; the ray at angle p to the
-      // tangent plane there, from L in [2, 4] before the hit.
-      const V3 nv = unit(r);
-      V3 tv{};
-      for (;;) {
-        const V3 w = unit(r);
-        double dot = 0, q = 0;
-        for (std::size_t i = 0; i < 3; ++i) dot += w[i] * nv[i];
-        for (std::size_t i = 0; i < 3; ++i) tv[i] = w[i] - dot * nv[i], q += tv[i] * tv[i];
-        if (q > 0.01) {
-          for (auto& x : tv) x /= std::sqrt(q);
-          break;
-        }
-      }
-      const double L = r.uniform(2, 4);
-      V3 o{}, d{};
-      for (std::size_t i = 0; i < 3; ++i) {
-        d[i] = std::cos(p) * tv[i] - std::sin(p) * nv[i];
-        o[i] = nv[i] - L * d[i];
-      }
-      return one(sphere({0, 0, 0}, 1), o, d);
-    }
-    case Kind::kDistance: {
-      // Unit sphere centred at distance p from the coordinate origin; ray
-      // origin 3 from the centre, aimed within 0.7 of it.
-      const V3 cu = unit(r), wu = unit(r);
-      std::array<float, 3> c{};
-      for (std::size_t i = 0; i < 3; ++i) c[i] = static_cast<float>(p * cu[i]);
-      V3 o{}, d{};
-      for (std::size_t i = 0; i < 3; ++i) {
-        o[i] = c[i] + 3 * wu[i];
-        d[i] = -3 * wu[i] + r.uniform(-0.4, 0.4);
-      }
-      return one(sphere(c, 1), o, d);
-    }
+    case Kind::kGrazing: return qv::stress::grazing(p, r);
+    case Kind::kDistance: return qv::stress::distance(p, r);
     case Kind::kScale: {
       // One scene (sphere of radius 1 near the origin, ray from 5 away)
       // with every length multiplied by p.
-      const V3 cu = unit(r), wu = unit(r);
+      const V3 cu = random_unit(r), wu = random_unit(r);
       std::array<float, 3> c{};
       for (std::size_t i = 0; i < 3; ++i) c[i] = static_cast<float>(p * cu[i]);
       V3 o{}, d{};
@@ -116,18 +59,9 @@ qv::Vector make(Kind k, double p, qv::Rng& r) {
         o[i] = c[i] + p * 5 * wu[i];
         d[i] = -wu[i] + r.uniform(-0.1, 0.1);
       }
-      return one(sphere(c, p), o, d);
+      return single(sphere(c, p), o, d);
     }
-    case Kind::kDoubleRoot: {
-      // Unit sphere, centre on a 1/4 grid; ray along +x at height 1 - p
-      // above the centre (exact disc ~ 8p), from L in [64, 128] before it.
-      const std::array<float, 3> c{static_cast<float>(std::round(r.uniform(-16, 16)) / 4),
-                                   static_cast<float>(std::round(r.uniform(-16, 16)) / 4),
-                                   static_cast<float>(std::round(r.uniform(-16, 16)) / 4)};
-      // h jittered in [p, 2p): a power of two would make every rounding exact.
-      const double L = r.uniform(64, 128);
-      return one(sphere(c, 1), {c[0] - L, c[1] + 1 - p * r.uniform(1, 2), c[2]}, {1, 0, 0});
-    }
+    case Kind::kDoubleRoot: return qv::stress::double_root(p, r);  // h jittered in [p, 2p)
     case Kind::kNearPlanar: {
       // p |x|^2 - x + 1 = 0: the plane x = 1 bent by p; ray from near the
       // origin along about +x. A = p |d|^2 -> 0: the near root cancels.
@@ -135,25 +69,25 @@ qv::Vector make(Kind k, double p, qv::Rng& r) {
                          static_cast<float>(p), 0, 1};
       const V3 o{r.uniform(-0.05, 0.05), r.uniform(-0.05, 0.05), r.uniform(-0.05, 0.05)};
       const V3 d{1, r.uniform(-0.1, 0.1), r.uniform(-0.1, 0.1)};
-      return one(q, o, d);
+      return single(q, o, d);
     }
     case Kind::kNearEps: {
       // Unit sphere; origin outside it, the hit eps (1 +- p') ahead along the
       // ray, p' in [p/2, 3p/2], either sign.
-      const V3 nv = unit(r);
+      const V3 nv = random_unit(r);
       const double t = core::kEpsilon * (1 + (r.coin() ? 1 : -1) * p * r.uniform(0.5, 1.5));
       V3 o{}, d{};
-      const V3 w = unit(r);
+      const V3 w = random_unit(r);
       for (std::size_t i = 0; i < 3; ++i) d[i] = -nv[i] + 0.3 * w[i];
       for (std::size_t i = 0; i < 3; ++i) o[i] = nv[i] - t * d[i];
-      return one(sphere({0, 0, 0}, 1), o, d);
+      return single(sphere({0, 0, 0}, 1), o, d);
     }
     case Kind::kNearCap: {
       // Sphere of radius R = cap on the x axis (a radius comparable to the
       // distance keeps its float coefficients meaningful); ray from near the
       // origin along +x, the hit at cap (1 +- p'), p' in [p/2, 3p/2].
       const double t = qo::kCap * (1 + (r.coin() ? 1 : -1) * p * r.uniform(0.5, 1.5));
-      return one(sphere({static_cast<float>(t + qo::kCap), 0, 0}, qo::kCap), {0, r.uniform(-0.1, 0.1), 0},
+      return single(sphere({static_cast<float>(t + qo::kCap), 0, 0}, qo::kCap), {0, r.uniform(-0.1, 0.1), 0},
                  {1, 0, 0});
     }
   }

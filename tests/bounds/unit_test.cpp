@@ -23,6 +23,7 @@
 #include "quadcheck/oracle/bounds.hpp"
 #include "quadcheck/oracle/oracle.hpp"
 #include "quadcheck/vectors/random.hpp"
+#include "quadcheck/vectors/stress.hpp"
 
 namespace quadcheck::oracle {
 namespace {
@@ -222,16 +223,13 @@ TEST(BoundsUnit, DoubleRootLosesHalfTheDigits) {
     int miss = 0, zero = 0, n = 0;
     for (int s = 0; s < 200; ++s) {
       // Centre: multiples of 1/4 in [-4, 4], so the coefficients (j = |c|^2 - 1
-      // included) are exact and the tangent ray y = cy + 1 has exact disc 0.
-      std::array<float, 3> c{};
-      for (auto& w : c) w = static_cast<float>(rng.below(33)) / 4 - 4;
-      const float j = c[0] * c[0] + c[1] * c[1] + c[2] * c[2] - 1;
-      const vectors::Coeffs q{1, 0, 0, -c[0], 1, 0, -c[1], 1, -c[2], j};
-      const float ox = static_cast<float>(c[0] - rng.uniform(64, 128));
-      const float y =
-          tangent ? c[1] + 1 : static_cast<float>(static_cast<double>(c[1]) + 1 - std::ldexp(rng.uniform(1, 2), -k));
+      // included) are exact and the tangent ray y = cy + 1 has exact disc 0
+      // (vectors/stress.hpp, the sweep's construction).
+      const vectors::Vector v = vectors::stress::double_root(tangent ? 0.0 : std::ldexp(1.0, -k), rng);
+      const std::array<float, 3> c{-v.quads[0][3], -v.quads[0][6], -v.quads[0][8]};
+      const float ox = v.ray.origin[0], y = v.ray.origin[1];
       const double h = 1 - (static_cast<double>(y) - static_cast<double>(c[1]));  // exact: floats
-      const Eval r = run_bound(make({q}, {{ox, y, c[2]}, {1, 0, 0}}));
+      const Eval r = run_bound(v);
       ASSERT_TRUE(r.c.all_within());
       ++n;
       if (r.tr.quads[0].branch == core::Branch::kDiscNegative) {
@@ -291,34 +289,8 @@ TEST(BoundsUnit, GrazingAngleErrorGrowsLikeOneOverSinTheta) {
     std::vector<double> sn, ed, es, e0, e1;
     int skipped = 0;
     for (int s = 0; s < 200; ++s) {
-      // Random unit normal nv and unit tangent tv perpendicular to it.
-      std::array<double, 3> nv{}, tv{};
-      for (;;) {
-        double q = 0;
-        for (auto& w : nv) w = rng.uniform(-1, 1), q += w * w;
-        if (q < 1 && q > 0.01) {
-          for (auto& w : nv) w /= std::sqrt(q);
-          break;
-        }
-      }
-      for (;;) {
-        double q = 0, dot = 0;
-        for (auto& w : tv) w = rng.uniform(-1, 1);
-        for (std::size_t i = 0; i < 3; ++i) dot += tv[i] * nv[i];
-        for (std::size_t i = 0; i < 3; ++i) tv[i] -= dot * nv[i], q += tv[i] * tv[i];
-        if (q > 0.01) {
-          for (auto& w : tv) w /= std::sqrt(q);
-          break;
-        }
-      }
-      const double L = rng.uniform(2, 4);
-      core::Ray ray;
-      for (std::size_t i = 0; i < 3; ++i) {
-        const double di = std::cos(th) * tv[i] - std::sin(th) * nv[i];
-        ray.direction[i] = static_cast<float>(di);
-        ray.origin[i] = static_cast<float>(nv[i] - L * di);
-      }
-      const Eval r = run_bound(make({kSphere}, ray));
+      // A random hit point and tangent (vectors/stress.hpp, the sweep's construction).
+      const Eval r = run_bound(vectors::stress::grazing(th, rng));
       ASSERT_TRUE(r.c.all_within());
       const FieldCheck& A = r.c.quads[0][0];
       const FieldCheck& disc = r.c.quads[0][3];
@@ -364,29 +336,11 @@ TEST(BoundsUnit, NormalErrorGrowsWithDistanceFromOrigin) {
   for (double D = 1; D <= 1000; D *= 10) {
     std::vector<double> en, et, eg;
     for (int s = 0; s < 200; ++s) {
-      auto unit = [&] {
-        std::array<double, 3> w{};
-        for (;;) {
-          double q = 0;
-          for (auto& x : w) x = rng.uniform(-1, 1), q += x * x;
-          if (q < 1 && q > 0.01) {
-            for (auto& x : w) x /= std::sqrt(q);
-            return w;
-          }
-        }
-      };
-      const auto cu = unit(), wu = unit();
-      std::array<float, 3> c{};
-      for (std::size_t i = 0; i < 3; ++i) c[i] = static_cast<float>(D * cu[i]);
-      const double cc = static_cast<double>(c[0]) * c[0] + static_cast<double>(c[1]) * c[1] +
-                        static_cast<double>(c[2]) * c[2];
-      const vectors::Coeffs q{1, 0, 0, -c[0], 1, 0, -c[1], 1, -c[2], static_cast<float>(cc - 1)};
-      core::Ray ray;
-      for (std::size_t i = 0; i < 3; ++i) {
-        ray.origin[i] = static_cast<float>(c[i] + 3 * wu[i]);
-        ray.direction[i] = static_cast<float>(-3 * wu[i] + rng.uniform(-0.4, 0.4));
-      }
-      const Eval r = run_bound(make({q}, ray));
+      // vectors/stress.hpp, the sweep's construction; the centre as floats.
+      const vectors::Vector v = vectors::stress::distance(D, rng);
+      const core::Ray& ray = v.ray;
+      const std::array<float, 3> c{-v.quads[0][3], -v.quads[0][6], -v.quads[0][8]};
+      const Eval r = run_bound(v);
       ASSERT_TRUE(r.c.all_within());
       ASSERT_TRUE(r.c.same_hit);
       double dn2 = 0;

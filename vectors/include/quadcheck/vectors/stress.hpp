@@ -3,6 +3,10 @@
 // A near 0, disc near 0, roots near eps, cancellation in -B + sqrt(disc),
 // huge exponent spans, subnormals, rays with components of mixed magnitudes,
 // candidates near the cap, near-ties between quadrics, random bit patterns.
+// Also the conditioning constructions (one quadric, one ray, one parameter:
+// grazing angle, distance from the origin, closeness to a double root) that
+// the stability sweeps (sweep/) and the conditioning tests of the bounds
+// (tests/bounds/unit_test.cpp) share; see "Conditioning" below.
 #pragma once
 
 #include <array>
@@ -228,6 +232,99 @@ struct Gen {
     return v;
   }
 };
+
+// ---- Conditioning ------------------------------------------------------------
+// One quadric and one ray along one conditioning parameter of
+// docs/error-analysis.md. The draws from `r` are part of the interface: the
+// sweeps' output files are reproducible from their seed.
+
+using Vec3 = std::array<double, 3>;
+
+// A random unit vector (rejection from the cube: uniform on the sphere).
+inline Vec3 random_unit(vectors::Rng& r) {
+  for (;;) {
+    Vec3 w{};
+    double q = 0;
+    for (auto& x : w) x = r.uniform(-1, 1), q += x * x;
+    if (q < 1 && q > 0.01) {
+      for (auto& x : w) x /= std::sqrt(q);
+      return w;
+    }
+  }
+}
+
+// The sphere |p - c|^2 = rad^2: a = e = h = 1, d, g, i = -c, j = |c|^2 - rad^2
+// (j computed in double, then rounded).
+inline Coeffs sphere(const std::array<float, 3>& c, double rad) {
+  const double cc = double(c[0]) * c[0] + double(c[1]) * c[1] + double(c[2]) * c[2];
+  return {1, 0, 0, -c[0], 1, 0, -c[1], 1, -c[2], static_cast<float>(cc - rad * rad)};
+}
+
+// The vector of one quadric and the ray o + t d (rounded to float).
+inline Vector single(const Coeffs& q, const Vec3& o, const Vec3& d) {
+  Vector v;
+  v.num_quads = 1;
+  v.quads.push_back(q);
+  for (std::size_t i = 0; i < 3; ++i) {
+    v.ray.origin[i] = static_cast<float>(o[i]);
+    v.ray.direction[i] = static_cast<float>(d[i]);
+  }
+  return v;
+}
+
+// Grazing angle: the unit sphere at 0, a random hit point nv on it, the ray
+// at angle theta to the tangent plane there (direction cos(theta) tv -
+// sin(theta) nv, tv a random unit tangent), from L in [2, 4] before the hit.
+// Exact disc = 4 A^2 sin^2(theta).
+inline Vector grazing(double theta, vectors::Rng& r) {
+  const Vec3 nv = random_unit(r);
+  Vec3 tv{};
+  for (;;) {
+    const Vec3 w = random_unit(r);
+    double dot = 0, q = 0;
+    for (std::size_t i = 0; i < 3; ++i) dot += w[i] * nv[i];
+    for (std::size_t i = 0; i < 3; ++i) tv[i] = w[i] - dot * nv[i], q += tv[i] * tv[i];
+    if (q > 0.01) {
+      for (auto& x : tv) x /= std::sqrt(q);
+      break;
+    }
+  }
+  const double L = r.uniform(2, 4);
+  Vec3 o{}, d{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    d[i] = std::cos(theta) * tv[i] - std::sin(theta) * nv[i];
+    o[i] = nv[i] - L * d[i];
+  }
+  return single(sphere({0, 0, 0}, 1), o, d);
+}
+
+// Distance from the origin: the unit sphere centred at distance D from the
+// coordinate origin (centre rounded to float: -q[3], -q[6], -q[8]), the ray's
+// origin 3 from the centre, aimed within 0.7 of it (C and disc cancel ~ D^2).
+inline Vector distance(double D, vectors::Rng& r) {
+  const Vec3 cu = random_unit(r), wu = random_unit(r);
+  std::array<float, 3> c{};
+  for (std::size_t i = 0; i < 3; ++i) c[i] = static_cast<float>(D * cu[i]);
+  Vec3 o{}, d{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    o[i] = c[i] + 3 * wu[i];
+    d[i] = -3 * wu[i] + r.uniform(-0.4, 0.4);
+  }
+  return single(sphere(c, 1), o, d);
+}
+
+// Near a double root: the unit sphere, centre on the 1/4 grid of [-4, 4]^3
+// (every coefficient exact), the ray along +x at height 1 - h above the
+// centre, h in [h_nominal, 2 h_nominal) (a power of two would make every
+// rounding exact; h_nominal = 0: the exact tangent, exact disc 0), from L in
+// [64, 128] before it. Exact disc ~ 8h; B = 2 (ox - cx) exact.
+inline Vector double_root(double h_nominal, vectors::Rng& r) {
+  const std::array<float, 3> c{static_cast<float>(std::round(r.uniform(-16, 16)) / 4),
+                               static_cast<float>(std::round(r.uniform(-16, 16)) / 4),
+                               static_cast<float>(std::round(r.uniform(-16, 16)) / 4)};
+  const double L = r.uniform(64, 128);
+  return single(sphere(c, 1), {c[0] - L, c[1] + 1 - h_nominal * r.uniform(1, 2), c[2]}, {1, 0, 0});
+}
 
 inline const core::Profile& profile_for(std::uint64_t i) {
   static const core::Profile ps[] = {
