@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The nightly job's tests: what CI leaves out for time (docs/builds.md).
 #   bash scripts/nightly-tests.sh
-# Builds as scripts/test.sh does, then all six compiler/flags matrix
-# configurations and the ThreadSanitizer preset; runs the clang build's tests
+# Builds as scripts/test.sh does, then the clang Debug preset (every target,
+# -Werror; built, not tested), all six compiler/flags matrix configurations
+# and the ThreadSanitizer preset; runs the clang build's tests
 # (every label but nightly), the labels matrix and tsan, and the label
 # nightly (mutation run, solver suites, OSS-Fuzz build, the nightly fuzzing
 # job's own test). Fuzzing itself is scripts/nightly.sh (docs/fuzzing.md).
@@ -16,6 +17,8 @@ cmake --preset release -DQUADCHECK_MATRIX_REFERENCE=ON \
 cmake --build --preset release -j "$jobs"
 cmake --preset clang >/dev/null
 cmake --build --preset clang -j "$jobs"
+cmake --preset clang-debug >/dev/null
+cmake --build --preset clang-debug -j "$jobs"
 # shellcheck disable=SC2086
 QUADCHECK_MATRIX_JOBS="$jobs" bash scripts/matrix.sh build $configs
 cmake --preset tsan >/dev/null

@@ -3,8 +3,9 @@
 # under ThreadSanitizer by the tsan preset, docs/builds.md). In other builds
 # they are a cheap end-to-end check that the results do not depend on the
 # thread count.
-#   threaded_jobs.sh QUADCHECK WORKDIR JOB      JOB: judge | invsqrt
-# (judge runs the error bound on its workers, with both --bound-method values.)
+#   threaded_jobs.sh QUADCHECK WORKDIR JOB      JOB: judge | invsqrt | eval
+# (judge runs the error bound on its workers, with both --bound-method values;
+# eval runs the batch core on --threads, core::evaluate_batch.)
 set -euo pipefail
 export SOURCE_DATE_EPOCH=0  # the output headers' date, so files compare byte for byte
 q=$1 work=$2 job=$3
@@ -33,6 +34,24 @@ case "$job" in
       "$q" invsqrt --begin "$1" --end "$2" --threads 1 --out t1.json >/dev/null
       cmp <(grep -v -e '"seconds"' -e '"threads"' -e '"command"' t1.json) \
           <(grep -v -e '"seconds"' -e '"threads"' -e '"command"' t4.json)
+    done ;;
+  eval)
+    # The batch core splits each block into one share per thread, and runs
+    # single-threaded below 32 vectors: 200 and 120 vectors, several
+    # profiles, 1 against 2, 3 and 4 threads (uneven shares included).
+    "$q" gen -o small.jsonl --family sphere --rays specials --count 200 >/dev/null
+    "$q" gen -o fifty.jsonl --family ellipsoid-rotated --count 120 --quads-per-vector 50 >/dev/null
+    for set in small fifty; do
+      for profile in intended hw-ftz lp64-odd; do
+        "$q" eval -i $set.jsonl -o $set.$profile.j1.jsonl --profile $profile --threads 1 >/dev/null
+        for j in 2 3 4; do
+          "$q" eval -i $set.jsonl -o $set.$profile.j$j.jsonl --profile $profile --threads $j >/dev/null
+          cmp $set.$profile.j1.jsonl $set.$profile.j$j.jsonl
+        done
+      done
+      # The scalar engine writes the same words.
+      "$q" eval -i $set.jsonl -o $set.scalar.jsonl --engine scalar >/dev/null
+      cmp $set.intended.j1.jsonl $set.scalar.jsonl
     done ;;
   *) echo "threaded_jobs.sh: unknown job $job" >&2; exit 2 ;;
 esac
