@@ -34,6 +34,7 @@ add_subdirectory(sweep)
 add_subdirectory(gate)
 add_subdirectory(solver)
 add_subdirectory(render)
+add_subdirectory(variants)
 add_subdirectory(cli)
 
 if(QUADCHECK_BUILD_TESTS)

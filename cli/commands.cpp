@@ -39,6 +39,7 @@ void register_all(CLI::App& app) {
   register_equiv(app);
   register_merge(app);
   register_render(app);
+  register_variants(app);
 }
 
 }  // namespace quadcheck::cli
