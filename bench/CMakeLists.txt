@@ -19,3 +19,8 @@ target_compile_options(bench_listing_o2 PRIVATE -O2 -ffp-contract=off -fno-fast-
 target_include_directories(bench_listing_o2 PRIVATE ${PROJECT_SOURCE_DIR}/hw/kernel)
 set_target_properties(bench_listing_o2 PROPERTIES CXX_STANDARD 20 CXX_EXTENSIONS OFF)
 target_link_libraries(bench_core PRIVATE quadcheck::core_batch bench_listing_o2)
+
+# Every benchmark program, for builds that want them without the tests
+# (scripts/test.sh builds them with clang).
+add_custom_target(quadcheck_benches)
+add_dependencies(quadcheck_benches bench_core bench_oracle)

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The nightly job's tests: what CI leaves out for time (docs/builds.md).
 #   bash scripts/nightly-tests.sh
-# Builds as scripts/test.sh does, then all six compiler/flags matrix
-# configurations and the ThreadSanitizer preset; runs the clang build's tests
-# (every label but nightly), the labels matrix and tsan, and the label
+# Builds release and clang's whole tree, all six compiler/flags matrix
+# configurations, the asan-ubsan (g++) and ThreadSanitizer presets; runs the
+# clang build's tests (every label but nightly), asan-ubsan's label unit
+# (the exhaustive sweeps included), the labels matrix and tsan, and the label
 # nightly (mutation run, solver suites, OSS-Fuzz build, the nightly fuzzing
 # job's own test). Fuzzing itself is scripts/nightly.sh (docs/fuzzing.md).
 set -euo pipefail
@@ -18,6 +19,8 @@ cmake --preset clang >/dev/null
 cmake --build --preset clang -j "$jobs"
 # shellcheck disable=SC2086
 QUADCHECK_MATRIX_JOBS="$jobs" bash scripts/matrix.sh build $configs
+cmake --preset asan-ubsan >/dev/null
+cmake --build --preset asan-ubsan -j "$jobs"
 cmake --preset tsan >/dev/null
 cmake --build --preset tsan -j "$jobs"
 status=0
@@ -25,6 +28,8 @@ echo "== ctest: release, labels matrix and nightly =="
 ctest --preset release -j "$jobs" -L 'matrix|nightly' || status=1
 echo "== ctest: clang (the same tests as release) =="
 ctest --preset clang -j "$jobs" -LE nightly || status=1
+echo "== ctest: asan-ubsan, g++ (label unit, the exhaustive sweeps included) =="
+ctest --preset asan-ubsan -j "$jobs" -L unit || status=1
 echo "== ctest: tsan (label tsan) =="
 ctest --preset tsan -j "$jobs" || status=1
 exit $status

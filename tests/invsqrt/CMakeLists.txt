@@ -6,4 +6,4 @@ quadcheck_add_test(NAME test_invsqrt SOURCES test_invsqrt.cpp LIBS quadcheck::or
 add_test(NAME invsqrt_simd_equals_scalar
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/simd_equality.sh $<TARGET_FILE:quadcheck>
                  ${CMAKE_CURRENT_BINARY_DIR}/simd_equality)
-set_tests_properties(invsqrt_simd_equals_scalar PROPERTIES LABELS unit TIMEOUT 600)
+set_tests_properties(invsqrt_simd_equals_scalar PROPERTIES LABELS "unit;exhaustive" TIMEOUT 600)

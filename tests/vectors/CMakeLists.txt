@@ -2,10 +2,14 @@
 find_package(Threads REQUIRED)
 quadcheck_add_test(NAME test_vectors_bits
   SOURCES test_bits.cpp
-  LIBS quadcheck::vectors Threads::Threads
+  LIBS quadcheck::vectors
   LABELS unit)
+quadcheck_add_test(NAME test_vectors_bits_exhaustive
+  SOURCES test_bits_exhaustive.cpp
+  LIBS quadcheck::vectors Threads::Threads
+  LABELS unit exhaustive)
 # The exhaustive 2^32 round-trip is the one hot loop: optimise it in every build type.
-target_compile_options(test_vectors_bits PRIVATE -O2)
+target_compile_options(test_vectors_bits_exhaustive PRIVATE -O2)
 
 quadcheck_add_test(NAME test_vectors_format
   SOURCES test_format.cpp test_bad_input.cpp test_io.cpp
