@@ -24,3 +24,8 @@ target_link_libraries(bench_core PRIVATE quadcheck::core_batch bench_listing_o2)
 # (docs/variants.md): BM_Variant/<variant>/<set>.
 add_executable(bench_variants bench_variants.cpp)
 target_link_libraries(bench_variants PRIVATE quadcheck::variants benchmark::benchmark quadcheck_warnings)
+
+# Every benchmark program, for builds that want them without the tests
+# (scripts/test.sh builds them with clang).
+add_custom_target(quadcheck_benches)
+add_dependencies(quadcheck_benches bench_core bench_oracle bench_variants)

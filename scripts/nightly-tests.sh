@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The nightly job's tests: what CI leaves out for time (docs/builds.md).
 #   bash scripts/nightly-tests.sh
-# Builds as scripts/test.sh does, then the clang Debug preset (every target,
-# -Werror; built, not tested), all six compiler/flags matrix configurations
-# and the ThreadSanitizer preset; runs the clang build's tests
-# (every label but nightly), the labels matrix and tsan, and the label
+# Builds release and clang's whole tree, the clang Debug preset (every
+# target, -Werror; built, not tested), all six compiler/flags matrix
+# configurations, the asan-ubsan (g++) and ThreadSanitizer presets; runs the
+# clang build's tests (every label but nightly), asan-ubsan's label unit
+# (the exhaustive sweeps included), the labels matrix and tsan, and the label
 # nightly (mutation run, solver suites, OSS-Fuzz build, the nightly fuzzing
 # job's own test). Fuzzing itself is scripts/nightly.sh (docs/fuzzing.md).
 set -euo pipefail
@@ -21,6 +22,8 @@ cmake --preset clang-debug >/dev/null
 cmake --build --preset clang-debug -j "$jobs"
 # shellcheck disable=SC2086
 QUADCHECK_MATRIX_JOBS="$jobs" bash scripts/matrix.sh build $configs
+cmake --preset asan-ubsan >/dev/null
+cmake --build --preset asan-ubsan -j "$jobs"
 cmake --preset tsan >/dev/null
 cmake --build --preset tsan -j "$jobs"
 status=0
@@ -28,6 +31,8 @@ echo "== ctest: release, labels matrix and nightly =="
 ctest --preset release -j "$jobs" -L 'matrix|nightly' || status=1
 echo "== ctest: clang (the same tests as release) =="
 ctest --preset clang -j "$jobs" -LE nightly || status=1
+echo "== ctest: asan-ubsan, g++ (label unit, the exhaustive sweeps included) =="
+ctest --preset asan-ubsan -j "$jobs" -L unit || status=1
 echo "== ctest: tsan (label tsan) =="
 ctest --preset tsan -j "$jobs" || status=1
 exit $status
