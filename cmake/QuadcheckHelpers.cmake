@@ -17,12 +17,23 @@ function(quadcheck_add_test)
   if(NOT T_LABELS)
     set(T_LABELS unit)
   endif()
-  # A list of labels must reach the discovered tests as one value: escape
-  # its separators, or every label after the first is lost.
-  string(REPLACE ";" "\\;" T_LABELS "${T_LABELS}")
-  gtest_discover_tests(${T_NAME}
-    PROPERTIES LABELS "${T_LABELS}"
-    DISCOVERY_TIMEOUT 60)
+  list(LENGTH T_LABELS n_labels)
+  if(n_labels GREATER 1)
+    # gtest_discover_tests (CMake 3.25) splits a property value at every
+    # `;`, escaped or not, so a test would keep only its first label. With
+    # more than one label, list the tests at configure time instead (from
+    # the TEST(...) lines of the sources: plain TESTs only) and set the
+    # labels on them directly.
+    gtest_add_tests(TARGET ${T_NAME} SOURCES ${T_SOURCES} TEST_LIST T_TESTS)
+    if(NOT T_TESTS)
+      message(FATAL_ERROR "quadcheck_add_test(${T_NAME}): no TEST(...) found in its sources")
+    endif()
+    set_tests_properties(${T_TESTS} PROPERTIES LABELS "${T_LABELS}")
+  else()
+    gtest_discover_tests(${T_NAME}
+      PROPERTIES LABELS "${T_LABELS}"
+      DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 # ---- Fuzz targets (fuzz/, docs/fuzzing.md) ---------------------------------
