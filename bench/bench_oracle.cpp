@@ -18,7 +18,8 @@
 //   BM_BoundTraced    core::evaluate with trace + oracle::bound: what the judge adds per vector
 // Counters: ns/test = time per ray-quadric test (quadrics the kernel loops over);
 // x_core = that time over BM_Core's on the same set (measured once, beside);
-// exact_quads = share of quadrics the filter could not decide; exact_hits (BM_Judge) = share
+// exact_quads = share of quadrics the filter could not decide; exact_refs = share of references
+// whose words took the MPFR path (outputs_exact); exact_hits (BM_Judge) = share
 // of judged hits whose errors needed the exact check_hit (oracle::check_hit_certified).
 #include <benchmark/benchmark.h>
 
@@ -156,6 +157,8 @@ void run(benchmark::State& state, Job job, bool force_exact) {
   const qo::Counters c = qo::counters();
   const double quads = static_cast<double>(c.quads_fast + c.quads_exact);
   state.counters["exact_quads"] = quads > 0 ? static_cast<double>(c.quads_exact) / quads : 0.0;
+  const double refs = static_cast<double>(c.outputs_fast + c.outputs_exact);
+  if (refs > 0) state.counters["exact_refs"] = static_cast<double>(c.outputs_exact) / refs;
   const double hits = static_cast<double>(c.hits_fast + c.hits_exact);
   if (hits > 0) state.counters["exact_hits"] = static_cast<double>(c.hits_exact) / hits;
 }

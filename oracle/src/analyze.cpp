@@ -29,7 +29,8 @@ Sign to_sign(int s) { return s < 0 ? Sign::kNeg : (s > 0 ? Sign::kPos : Sign::kZ
 struct QuadState {
   const float* q = nullptr;
   QuadInfo info;
-  bool fast = false;  // the filter decided; the intervals below are valid
+  bool fast = false;   // the filter decided; the intervals below are valid
+  bool tight = false;  // ... from the binary128 tier (else from stage 1's double bounds)
   Iv smaller{0, 0}, larger{0, 0}, linear{0, 0};
   std::optional<ExactQuad> ex;
 
@@ -61,49 +62,69 @@ Surd exact_root(const ExactQuad& e, Candidate c) {
   return s;
 }
 
-// The filter. True when every decision the two references need is certain.
+// The decisions from one tier's signs and enclosures (fast.hpp: stage 1's
+// double bounds, or the binary128 tier). True when every decision the two
+// references need is certain.
+bool decide_from(QuadState& s, const CoeffEnclosure& c, double eps) {
+  QuadInfo& qi = s.info;
+  if (c.sa == 2) return false;
+  if (c.sa == 0) {
+    if (c.sb == 2) return false;
+    if (c.sb == 0) {
+      if (c.sc == 2) return false;
+      qi.sign_a = Sign::kZero, qi.sign_b = Sign::kZero, qi.sign_c = to_sign(c.sc);
+      return true;
+    }
+    const Iv lin = iv_div(iv_neg(c.C), c.B);
+    if (!iv_finite(lin)) return false;
+    const int cl = iv_vs(lin, eps);
+    if (cl == 0) return false;
+    qi.sign_a = Sign::kZero, qi.sign_b = to_sign(c.sb), qi.linear_vs_eps = to_sign(cl);
+    s.linear = lin;
+    return true;
+  }
+  if (c.sd == 2 || c.sd == 0) return false;  // a double root is left to exact arithmetic
+  if (c.sd < 0) {
+    qi.sign_a = to_sign(c.sa), qi.sign_disc = Sign::kNeg;
+    return true;
+  }
+  RootEnclosure re;
+  if (!enclose_roots_from(c, &re)) return false;
+  const Iv sm = c.sa > 0 ? re.t0 : re.t1, lg = c.sa > 0 ? re.t1 : re.t0;
+  const int cs = iv_vs(sm, eps), cg = iv_vs(lg, eps);
+  if (cs == 0 || cg == 0) return false;
+  qi.sign_a = to_sign(c.sa), qi.sign_disc = Sign::kPos;
+  qi.smaller_vs_eps = to_sign(cs), qi.larger_vs_eps = to_sign(cg);
+  s.smaller = sm, s.larger = lg;
+  return true;
+}
+
+// The filter: stage 1 in double, then the binary128 tier where it cannot
+// decide. True when every decision is certain.
 bool fast_decide(QuadState& s, const core::Ray& ray, double eps) {
   const FastCoeffs fc = fast_coeffs(s.q, ray);
   QuadInfo& qi = s.info;
   qi.A = fc.A, qi.A_err = fc.eA, qi.B = fc.B, qi.B_err = fc.eB;
   qi.C = fc.C, qi.C_err = fc.eC, qi.disc = fc.D, qi.disc_err = fc.eD;
-  const int sa = sign_with_bound(fc.A, fc.eA, fc.MA);
-  if (sa == 2) return false;
-  if (sa == 0) {
-    const int sb = sign_with_bound(fc.B, fc.eB, fc.MB);
-    if (sb == 2) return false;
-    if (sb == 0) {
-      const int sc = sign_with_bound(fc.C, fc.eC, fc.MC);
-      if (sc == 2) return false;
-      qi.sign_a = Sign::kZero, qi.sign_b = Sign::kZero, qi.sign_c = to_sign(sc);
-      return true;
-    }
-    const Iv lin = iv_div(iv_neg(iv_around(fc.C, fc.eC)), iv_around(fc.B, fc.eB));
-    if (!iv_finite(lin)) return false;
-    const int cl = iv_vs(lin, eps);
-    if (cl == 0) return false;
-    qi.sign_a = Sign::kZero, qi.sign_b = to_sign(sb), qi.linear_vs_eps = to_sign(cl);
-    s.linear = lin;
-    return true;
-  }
-  // A != 0. disc == 0 is certain only when B = C = 0 exactly.
-  int sd;
-  if (fc.MB == 0 && fc.MC == 0) sd = 0;
-  else sd = sign_with_bound(fc.D, fc.eD, 1.0);
-  if (sd == 2 || sd == 0) return false;  // a double root is left to exact arithmetic
-  if (sd < 0) {
-    qi.sign_a = to_sign(sa), qi.sign_disc = Sign::kNeg;
-    return true;
+  if (decide_from(s, coeff_enclosure(fc), eps)) return true;
+  if (!decide_from(s, tight_coeffs(s.q, ray), eps)) return false;
+  s.tight = true;
+  bump(cells().quads_tight);
+  return true;
+}
+
+// The binary128 tier's enclosure of candidate c of a quadric the filter
+// decided (so its signs are known); false when it is not finite.
+bool tight_interval(const QuadState& s, Candidate c, const core::Ray& ray, Iv* out) {
+  const CoeffEnclosure t = tight_coeffs(s.q, ray);
+  if (c == Candidate::kLinear) {
+    *out = iv_div(iv_neg(t.C), t.B);
+    return iv_finite(*out);
   }
   RootEnclosure re;
-  if (!enclose_roots(fc, &re)) return false;
-  const Iv t0 = re.t0, t1 = re.t1;
-  const Iv sm = sa > 0 ? t0 : t1, lg = sa > 0 ? t1 : t0;
-  const int cs = iv_vs(sm, eps), cg = iv_vs(lg, eps);
-  if (cs == 0 || cg == 0) return false;
-  qi.sign_a = to_sign(sa), qi.sign_disc = Sign::kPos;
-  qi.smaller_vs_eps = to_sign(cs), qi.larger_vs_eps = to_sign(cg);
-  s.smaller = sm, s.larger = lg;
+  if (!enclose_roots_from(t, &re)) return false;
+  const bool a_pos = s.info.sign_a == Sign::kPos;
+  *out = (c == Candidate::kSmaller) == a_pos ? re.t0 : re.t1;
   return true;
 }
 
@@ -186,12 +207,11 @@ bool word_of(const Iv& v, float* out) {
   return true;
 }
 
-// Output words from intervals; false when an enclosure straddles a rounding
-// boundary (or overflows, or the normal is near-singular).
-bool fast_outputs(Which which, const QuadState& s, Candidate c, const core::Ray& ray,
-                  const core::Profile& prof, Reference& out) {
-  const Iv t = s.interval(c);
-  const HitEnclosure h = enclose_hit(s.q, ray, t);
+// Output words from an enclosure t of the root; false when an enclosure
+// straddles a rounding boundary (or overflows, or the normal is near-singular).
+bool outputs_at(Which which, const float* q, const Iv& t, const core::Ray& ray, const core::Profile& prof,
+                Reference& out) {
+  const HitEnclosure h = enclose_hit(q, ray, t);
   const Iv* p = h.p;
   const Iv* n = h.n;
   const Iv norm2 = h.norm2;
@@ -221,6 +241,17 @@ bool fast_outputs(Which which, const QuadState& s, Candidate c, const core::Ray&
   auto mid = [](const Iv& v) { return 0.5 * v.lo + 0.5 * v.hi; };
   out.t = mid(t);
   for (std::size_t k = 0; k < 3; ++k) out.point[k] = mid(p[k]), out.normal[k] = mid(nn[k]);
+  return true;
+}
+
+// From the filter's enclosure of the root, then (when that leaves a word
+// uncertain and the enclosure came from stage 1) from the binary128 tier's.
+bool fast_outputs(Which which, const QuadState& s, Candidate c, const core::Ray& ray,
+                  const core::Profile& prof, Reference& out) {
+  if (outputs_at(which, s.q, s.interval(c), ray, prof, out)) return true;
+  Iv t;
+  if (s.tight || !tight_interval(s, c, ray, &t) || !outputs_at(which, s.q, t, ray, prof, out)) return false;
+  bump(cells().outputs_tight);
   return true;
 }
 
@@ -442,13 +473,15 @@ Counters counters() {
   auto ld = [](const std::atomic<std::uint64_t>& a) { return a.load(std::memory_order_relaxed); };
   return Counters{ld(c.quads_fast),   ld(c.quads_exact),   ld(c.compares_fast), ld(c.compares_exact),
                   ld(c.outputs_fast), ld(c.outputs_exact), ld(c.midpoints_exact),
-                  ld(c.hits_fast),    ld(c.hits_exact)};
+                  ld(c.hits_fast),    ld(c.hits_exact),    ld(c.quads_tight),   ld(c.outputs_tight),
+                  ld(c.hits_tight)};
 }
 
 void reset_counters() {
   auto& c = detail::cells();
   for (auto* a : {&c.quads_fast, &c.quads_exact, &c.compares_fast, &c.compares_exact, &c.outputs_fast,
-                  &c.outputs_exact, &c.midpoints_exact, &c.hits_fast, &c.hits_exact})
+                  &c.outputs_exact, &c.midpoints_exact, &c.hits_fast, &c.hits_exact, &c.quads_tight,
+                  &c.outputs_tight, &c.hits_tight})
     a->store(0, std::memory_order_relaxed);
 }
 

@@ -95,7 +95,7 @@ inline Iv iv_div(const Iv& a, const Iv& b) {
   return {next_down(dmin(dmin(p1, p2), dmin(p3, p4))), next_up(dmax(dmax(p1, p2), dmax(p3, p4)))};
 }
 inline Iv iv_sqrt(const Iv& a) {  // a.lo >= 0
-  return {std::fmax(0.0, next_down(std::sqrt(a.lo))), next_up(std::sqrt(a.hi))};
+  return {dmax(0.0, next_down(std::sqrt(a.lo))), next_up(std::sqrt(a.hi))};
 }
 
 // Three-way decision of `x - k` for x in the interval: -1, +1, or 0 = unknown
@@ -144,50 +144,62 @@ struct FastCoeffs {
 // We use eD = fl(fl(7 X) 2^-51) with X = fl(fl(M^_B M^_B) + fl(fl(4 M^_A) M^_C));
 // three roundings below the exact sum at most, so eD >= 28u (1 - u)^3 (...)
 // > 27u (...). The bound computations cannot underflow (operands >= 2^-447).
-inline FastCoeffs fast_coeffs(const float* q, const core::Ray& ray) {
+// The sums of stage 1 in a binary floating type T (double here; binary128
+// for the tight tier below), in one fixed order: A, B, C and disc, and the
+// sums of the terms' magnitudes they are bounded by (X = M_B^2 + 4 M_A M_C).
+template <typename T>
+struct Stage1 {
+  T A, MA, B, MB, C, MC, D, X;
+};
+inline double tabs(double x) { return std::fabs(x); }
+__extension__ typedef __float128 Quad;  // IEEE binary128 (the tight tier below)
+inline Quad tabs(Quad x) { return x < 0 ? -x : x; }
+template <typename T>
+inline Stage1<T> stage1(const float* q, const core::Ray& ray) {
   using namespace core::layout;
-  const double a = q[kA], b = q[kB], c = q[kC], d = q[kD], e = q[kE];
-  const double f = q[kF], g = q[kG], h = q[kH], i = q[kI], j = q[kJ];
-  const double px = ray.origin[0], py = ray.origin[1], pz = ray.origin[2];
-  const double dx = ray.direction[0], dy = ray.direction[1], dz = ray.direction[2];
-  const double b2 = 2 * b, c2 = 2 * c, f2 = 2 * f;
-  FastCoeffs r;
+  const T a = q[kA], b = q[kB], c = q[kC], d = q[kD], e = q[kE];
+  const T f = q[kF], g = q[kG], h = q[kH], i = q[kI], j = q[kJ];
+  const T px = ray.origin[0], py = ray.origin[1], pz = ray.origin[2];
+  const T dx = ray.direction[0], dy = ray.direction[1], dz = ray.direction[2];
+  const T two = 2, four = 4;
+  const T b2 = two * b, c2 = two * c, f2 = two * f;
+  Stage1<T> r;
   {
-    const double t0 = (a * dx) * dx, t1 = (b2 * dx) * dy, t2 = (c2 * dx) * dz;
-    const double t3 = (e * dy) * dy, t4 = (f2 * dy) * dz, t5 = (h * dz) * dz;
+    const T t0 = (a * dx) * dx, t1 = (b2 * dx) * dy, t2 = (c2 * dx) * dz;
+    const T t3 = (e * dy) * dy, t4 = (f2 * dy) * dz, t5 = (h * dz) * dz;
     r.A = ((((t0 + t1) + t2) + t3) + t4) + t5;
-    r.MA = ((((std::fabs(t0) + std::fabs(t1)) + std::fabs(t2)) + std::fabs(t3)) + std::fabs(t4)) +
-           std::fabs(t5);
-    r.eA = 0x1p-50 * r.MA;
+    r.MA = ((((tabs(t0) + tabs(t1)) + tabs(t2)) + tabs(t3)) + tabs(t4)) + tabs(t5);
   }
   {
-    const double s0 = (a * px) * dx, s1 = b * (px * dy + dx * py), s2 = c * (px * dz + dx * pz);
-    const double s3 = d * dx, s4 = (e * py) * dy, s5 = f * (py * dz + dy * pz), s6 = g * dy;
-    const double s7 = (h * pz) * dz, s8 = i * dz;
-    r.B = 2 * ((((((((s0 + s1) + s2) + s3) + s4) + s5) + s6) + s7) + s8);
-    r.MB = 2 * ((((((((std::fabs(s0) + std::fabs(s1)) + std::fabs(s2)) + std::fabs(s3)) +
-                     std::fabs(s4)) +
-                    std::fabs(s5)) +
-                   std::fabs(s6)) +
-                  std::fabs(s7)) +
-                 std::fabs(s8));
-    r.eB = (3 * r.MB) * 0x1p-51;
+    const T s0 = (a * px) * dx, s1 = b * (px * dy + dx * py), s2 = c * (px * dz + dx * pz);
+    const T s3 = d * dx, s4 = (e * py) * dy, s5 = f * (py * dz + dy * pz), s6 = g * dy;
+    const T s7 = (h * pz) * dz, s8 = i * dz;
+    r.B = two * ((((((((s0 + s1) + s2) + s3) + s4) + s5) + s6) + s7) + s8);
+    r.MB = two * ((((((((tabs(s0) + tabs(s1)) + tabs(s2)) + tabs(s3)) + tabs(s4)) + tabs(s5)) + tabs(s6)) +
+                   tabs(s7)) +
+                  tabs(s8));
   }
   {
-    const double u0 = (a * px) * px, u1 = (b2 * px) * py, u2 = (c2 * px) * pz, u3 = (2 * d) * px;
-    const double u4 = (e * py) * py, u5 = (f2 * py) * pz, u6 = (2 * g) * py, u7 = (h * pz) * pz;
-    const double u8 = (2 * i) * pz, u9 = j;
+    const T u0 = (a * px) * px, u1 = (b2 * px) * py, u2 = (c2 * px) * pz, u3 = (two * d) * px;
+    const T u4 = (e * py) * py, u5 = (f2 * py) * pz, u6 = (two * g) * py, u7 = (h * pz) * pz;
+    const T u8 = (two * i) * pz, u9 = j;
     r.C = ((((((((u0 + u1) + u2) + u3) + u4) + u5) + u6) + u7) + u8) + u9;
-    r.MC = ((((((((std::fabs(u0) + std::fabs(u1)) + std::fabs(u2)) + std::fabs(u3)) + std::fabs(u4)) +
-               std::fabs(u5)) +
-              std::fabs(u6)) +
-             std::fabs(u7)) +
-            std::fabs(u8)) +
-           std::fabs(u9);
-    r.eC = (3 * r.MC) * 0x1p-51;
+    r.MC = ((((((((tabs(u0) + tabs(u1)) + tabs(u2)) + tabs(u3)) + tabs(u4)) + tabs(u5)) + tabs(u6)) + tabs(u7)) +
+            tabs(u8)) +
+           tabs(u9);
   }
-  r.D = r.B * r.B - (4 * r.A) * r.C;
-  r.eD = (7 * (r.MB * r.MB + (4 * r.MA) * r.MC)) * 0x1p-51;
+  r.D = r.B * r.B - (four * r.A) * r.C;
+  r.X = r.MB * r.MB + (four * r.MA) * r.MC;
+  return r;
+}
+
+inline FastCoeffs fast_coeffs(const float* q, const core::Ray& ray) {
+  const Stage1<double> s = stage1<double>(q, ray);
+  FastCoeffs r;
+  r.A = s.A, r.MA = s.MA, r.eA = 0x1p-50 * s.MA;
+  r.B = s.B, r.MB = s.MB, r.eB = (3 * s.MB) * 0x1p-51;
+  r.C = s.C, r.MC = s.MC, r.eC = (3 * s.MC) * 0x1p-51;
+  r.D = s.D, r.eD = (7 * s.X) * 0x1p-51;
   return r;
 }
 
@@ -195,6 +207,15 @@ inline FastCoeffs fast_coeffs(const float* q, const core::Ray& ray) {
 inline Iv iv_around(double x, double e) {
   if (e == 0) return {x, x};
   return {next_down(x - e), next_up(x + e)};
+}
+
+// Three-way sign with a bound: M == 0 means the value is exactly zero (every
+// term is zero: no term underflows); |x^| > e decides; otherwise unknown (2).
+inline int sign_with_bound(double x, double e, double m) {
+  if (m == 0) return 0;
+  if (x > e) return 1;
+  if (x < -e) return -1;
+  return 2;
 }
 
 // ---- Stage 2: enclosures of the exact roots ----------------------------------
@@ -214,20 +235,19 @@ inline Iv iv_around(double x, double e) {
 struct RootEnclosure {
   Iv ds, t0, t1;
 };
-inline bool enclose_roots(const FastCoeffs& fc, RootEnclosure* out) {
-  const Iv two_a = iv_scale(iv_around(fc.A, fc.eA), 2);
+// The roots from enclosures of 2A (not containing 0), disc (cut at 0), B
+// and 2C; bpos picks the sign in q (either choice is an identity).
+inline bool enclose_roots_iv(const Iv& two_a, const Iv& disc, const Iv& bv, const Iv& two_c, bool bpos,
+                             RootEnclosure* out) {
   if (iv_contains_zero(two_a)) return false;
-  const double dhi = std::fmax(0.0, fc.eD == 0 ? fc.D : next_up(fc.D + fc.eD));
-  const Iv sq = iv_sqrt({fc.eD == 0 ? std::fmax(0.0, fc.D) : std::fmax(0.0, next_down(fc.D - fc.eD)), dhi});
-  const Iv bv = iv_around(fc.B, fc.eB);
+  const Iv sq = iv_sqrt({dmax(0.0, disc.lo), dmax(0.0, disc.hi)});
   const Iv minus_b = iv_neg(bv);
-  const bool bpos = fc.B >= 0;
   const Iv qv = bpos ? iv_sub(minus_b, sq) : iv_add(minus_b, sq);
   RootEnclosure r;
   r.ds = sq;
   if (!iv_contains_zero(qv)) {
     const Iv r1 = iv_div(qv, two_a);
-    const Iv r2 = iv_div(iv_scale(iv_around(fc.C, fc.eC), 2), qv);
+    const Iv r2 = iv_div(two_c, qv);
     r.t0 = bpos ? r1 : r2;
     r.t1 = bpos ? r2 : r1;
   } else {
@@ -239,14 +259,99 @@ inline bool enclose_roots(const FastCoeffs& fc, RootEnclosure* out) {
   return true;
 }
 
-// Three-way sign with a bound: M == 0 means the value is exactly zero (every
-// term is zero: no term underflows); |x^| > e decides; otherwise unknown (2).
-inline int sign_with_bound(double x, double e, double m) {
+inline bool enclose_roots(const FastCoeffs& fc, RootEnclosure* out) {
+  const Iv two_a = iv_scale(iv_around(fc.A, fc.eA), 2);
+  const Iv disc = fc.eD == 0 ? Iv{fc.D, fc.D} : Iv{next_down(fc.D - fc.eD), next_up(fc.D + fc.eD)};
+  return enclose_roots_iv(two_a, disc, iv_around(fc.B, fc.eB), iv_scale(iv_around(fc.C, fc.eC), 2), fc.B >= 0,
+                          out);
+}
+
+// Either tier's result: the signs of A, B, C and disc, and enclosures of
+// their exact values.
+struct CoeffEnclosure {
+  int sa = 2, sb = 2, sc = 2, sd = 2;  // -1, 0, +1, or 2 = undecided (as sign_with_bound)
+  Iv A, B, C, D;
+  bool bpos = true;  // the computed B >= 0 (the sign used in q)
+};
+
+// Stage 1's (the intervals enclose_roots uses).
+inline CoeffEnclosure coeff_enclosure(const FastCoeffs& fc) {
+  CoeffEnclosure c;
+  c.sa = sign_with_bound(fc.A, fc.eA, fc.MA);
+  c.sb = sign_with_bound(fc.B, fc.eB, fc.MB);
+  c.sc = sign_with_bound(fc.C, fc.eC, fc.MC);
+  c.sd = fc.MB == 0 && fc.MC == 0 ? 0 : sign_with_bound(fc.D, fc.eD, 1.0);  // disc == 0: only B = C = 0
+  c.A = iv_around(fc.A, fc.eA), c.B = iv_around(fc.B, fc.eB), c.C = iv_around(fc.C, fc.eC);
+  c.D = fc.eD == 0 ? Iv{fc.D, fc.D} : Iv{next_down(fc.D - fc.eD), next_up(fc.D + fc.eD)};
+  c.bpos = fc.B >= 0;
+  return c;
+}
+
+// The roots from either tier (exact A != 0, exact disc >= 0).
+inline bool enclose_roots_from(const CoeffEnclosure& c, RootEnclosure* out) {
+  return enclose_roots_iv(iv_scale(c.A, 2), c.D, c.B, iv_scale(c.C, 2), c.bpos, out);
+}
+
+// ---- The tight tier: stage 1 in binary128 ------------------------------------
+//
+// Where stage 1's double bounds cannot decide, or leave a root too wide for
+// its words (grazing rays: disc << M_B^2, so 28u M_B^2 is large beside disc),
+// the same sums run in binary128 (GCC/Clang __float128, IEEE binary128 with
+// correctly rounded +, -, * in libgcc's soft-float; p = 113, u_q = 2^-113)
+// before anything falls back to exact arithmetic.
+//
+// The proof of stage 1 holds word for word with u_q for u: it uses only the
+// standard model and the absence of underflow and overflow, and binary128's
+// range contains double's (every nonzero term >= 2^-447, the products in
+// disc >= 2^-894, magnitudes < 2^784, all normal in binary128, whose smallest
+// normal is 2^-16382). (It is even pessimistic: a product of three floats
+// has at most 72 significant bits, so most terms are exact in binary128.)
+// So |A^ - A| <= 7 u_q M_A, |B^ - B|, |C^ - C| <= 11 u_q M, and
+// |D^ - D| <= 27 u_q X, with X^ as computed >= (1 - u_q)^3 X.
+//
+// Enclosures in double: with e = 16 u_q M_A (A), 24 u_q M (B, C) and
+// 56 u_q X^ (disc), twice the bounds used in double, fl_q(x^ + e) >= x:
+// the margin e - (the bound) exceeds the rounding of the sum x^ + e, at
+// most u_q |x^ + e| (|x^| <= M^ by monotone rounding); likewise
+// fl_q(x^ - e) <= x. Converting a binary128
+// y to double rounds to nearest (RN_d(y) is within half a spacing of y), so
+// next_down(RN_d(y)) <= y <= next_up(RN_d(y)), also across a binade
+// boundary (the spacing below 2^k is half the spacing above). Hence
+// [next_down(RN_d(fl_q(x^ - e))), next_up(RN_d(fl_q(x^ + e)))] holds x.
+// (In detail, for B with e = fl_q(24 u_q M^) >= 23.9 u_q M^: x^ + e - x >=
+// e - 11 u_q M^, and the rounding of x^ + e is at most u_q (M^ + e), which
+// that exceeds since e (1 - u_q) >= 12 u_q M^; A and disc likewise, with
+// |disc^| <= (1 + 4 u_q) X^.)
+// Signs: M^ == 0 is an exact zero (as in stage 1), |x^| > e/2 decides.
+
+inline int sign_q(Quad x, Quad e, Quad m) {
   if (m == 0) return 0;
   if (x > e) return 1;
   if (x < -e) return -1;
   return 2;
 }
+inline Iv iv_of_quad(Quad x, Quad e) {
+  return {next_down(static_cast<double>(x - e)), next_up(static_cast<double>(x + e))};
+}
+
+inline CoeffEnclosure tight_coeffs(const float* q, const core::Ray& ray) {
+  const Stage1<Quad> s = stage1<Quad>(q, ray);
+  const Quad uq = static_cast<Quad>(0x1p-113);
+  const Quad eA = 16 * uq * s.MA, eB = 24 * uq * s.MB, eC = 24 * uq * s.MC, eD = 56 * uq * s.X;
+  CoeffEnclosure t;
+  t.sa = sign_q(s.A, eA / 2, s.MA);
+  t.sb = sign_q(s.B, eB / 2, s.MB);
+  t.sc = sign_q(s.C, eC / 2, s.MC);
+  // disc == 0 is certain only when B = C = 0 exactly (as in stage 1).
+  t.sd = s.MB == 0 && s.MC == 0 ? 0 : sign_q(s.D, eD / 2, 1);
+  t.A = s.MA == 0 ? Iv{0.0, 0.0} : iv_of_quad(s.A, eA);
+  t.B = s.MB == 0 ? Iv{0.0, 0.0} : iv_of_quad(s.B, eB);
+  t.C = s.MC == 0 ? Iv{0.0, 0.0} : iv_of_quad(s.C, eC);
+  t.D = s.MB == 0 && s.MC == 0 ? Iv{0.0, 0.0} : iv_of_quad(s.D, eD);
+  t.bpos = s.B >= 0;
+  return t;
+}
+
 
 // The exact hit for an enclosure t of the exact root: the point p = o + t d,
 // the half gradient n = rows (p, 1) (the kernel's matrix rows,

@@ -278,6 +278,11 @@ struct Counters {
   std::uint64_t midpoints_exact = 0;  // words whose rounding needed an exact midpoint test
   std::uint64_t hits_fast = 0;        // judged hits whose errors intervals decided (check_hit_certified)
   std::uint64_t hits_exact = 0;       // ... that needed the exact check_hit
+  // Of the fast counts above: those the double bounds left undecided and the
+  // binary128 tier (fast.hpp, tight_coeffs) decided, without exact arithmetic.
+  std::uint64_t quads_tight = 0;
+  std::uint64_t outputs_tight = 0;
+  std::uint64_t hits_tight = 0;
 };
 Counters counters();
 void reset_counters();
