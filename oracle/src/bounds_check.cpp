@@ -221,27 +221,27 @@ bool certified_field(float kf, double bound, const Iv& x, FieldCheck* out) {
   return true;
 }
 
-// check_hit on enclosures from the certified filter (fast.hpp: stage 1's
-// coefficients, the roots' and the hit's enclosures). False: undecided.
-bool check_hit_fast(const vectors::Vector& v, const core::Trace& tr, const core::Profile& prof,
-                    const VectorBounds& b, const Reference& ra, HitCheck* out) {
+// check_hit on enclosures from one tier of the certified filter (fast.hpp:
+// stage 1's or the binary128 tier's coefficients, the roots' and the hit's
+// enclosures). False: undecided.
+bool check_hit_tier(const vectors::Vector& v, const core::Trace& tr, const core::Profile& prof,
+                    const VectorBounds& b, const Reference& ra, const CoeffEnclosure& c, HitCheck* out) {
   HitCheck bc;
   const std::size_t w = static_cast<std::size_t>(tr.index);
   const float* q = v.quads[w].data();
-  const FastCoeffs fc = fast_coeffs(q, v.ray);
-  const int sa = sign_with_bound(fc.A, fc.eA, fc.MA);
+  const int sa = c.sa;
   if (sa != 1 && sa != -1) return false;
   const bool kernel_t0 = tr.quads[w].branch == core::Branch::kNearRoot;
   const bool ref_t0 = (ra.candidate == Candidate::kSmaller) == (sa > 0);
   if (kernel_t0 != ref_t0) {
-    if (std::fabs(fc.D) > fc.eD) {  // the exact disc is not 0: another root
+    if (c.sd == 1 || c.sd == -1) {  // the exact disc is not 0: another root
       *out = bc;
       return true;
     }
     return false;
   }
   RootEnclosure re;
-  if (!enclose_roots(fc, &re)) return false;
+  if (!enclose_roots_from(c, &re)) return false;
   bc.same_hit = true;
   const Iv t = kernel_t0 ? re.t0 : re.t1;
   if (!certified_field(tr.t_final, b.t, t, &bc.t)) return false;
@@ -263,6 +263,17 @@ bool check_hit_fast(const vectors::Vector& v, const core::Trace& tr, const core:
     if (!certified_field(kn, b.normal[r], iv_mul(h.n[r], y), &bc.normal[r])) return false;
   }
   *out = bc;
+  return true;
+}
+
+// Stage 1 first, then the binary128 tier (whose narrower root enclosure
+// decides most of what stage 1's leaves open on grazing rays).
+bool check_hit_fast(const vectors::Vector& v, const core::Trace& tr, const core::Profile& prof,
+                    const VectorBounds& b, const Reference& ra, HitCheck* out) {
+  const float* q = v.quads[static_cast<std::size_t>(tr.index)].data();
+  if (check_hit_tier(v, tr, prof, b, ra, coeff_enclosure(fast_coeffs(q, v.ray)), out)) return true;
+  if (!check_hit_tier(v, tr, prof, b, ra, tight_coeffs(q, v.ray), out)) return false;
+  cells().hits_tight.fetch_add(1, std::memory_order_relaxed);
   return true;
 }
 

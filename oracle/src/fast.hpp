@@ -88,9 +88,11 @@ inline Iv iv_sqr(const Iv& a) {
   if (iv_contains_zero(a)) return {0.0, next_up(dmax(l, h))};
   return {next_down(dmin(l, h)), next_up(dmax(l, h))};
 }
-// b must not contain zero.
+// b must not contain zero. 0 / b is exactly 0 (an exactly zero gradient
+// component keeps its +0 word).
 inline Iv iv_div(const Iv& a, const Iv& b) {
   if (!iv_finite(a) || !iv_finite(b)) return kIvWhole;
+  if (iv_is_zero(a)) return {0.0, 0.0};
   const double p1 = a.lo / b.lo, p2 = a.lo / b.hi, p3 = a.hi / b.lo, p4 = a.hi / b.hi;
   return {next_down(dmin(dmin(p1, p2), dmin(p3, p4))), next_up(dmax(dmax(p1, p2), dmax(p3, p4)))};
 }

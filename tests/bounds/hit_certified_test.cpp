@@ -6,8 +6,9 @@
 //  * the observed error within 2^-10 relative of the exact one (the certified
 //    path's documented accuracy), and exactly 0 when the exact one is;
 //  * the certified path decides at least 90% of the hits on the default set
-//    and 25% on these scenes, so the comparison exercises it rather than
-//    the fallback.
+//    and 95% on these scenes, so the comparison exercises it rather than
+//    the fallback; on these scenes (grazing rays) some hits need its
+//    binary128 tier (Counters::hits_tight), which is thus compared too.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -42,7 +43,7 @@ void same_field(const qo::FieldCheck& fast, const qo::FieldCheck& exact, float k
       << where << ": certified " << fast.observed << ", exact " << exact.observed;
 }
 
-void compare(const std::vector<qv::Vector>& vs, double min_fast_share) {
+void compare(const std::vector<qv::Vector>& vs, double min_fast_share, bool want_tight) {
   for (const auto& preset : qc::kPresets) {
     qo::Options opt;
     opt.profile = preset.profile;
@@ -72,13 +73,16 @@ void compare(const std::vector<qv::Vector>& vs, double min_fast_share) {
     EXPECT_GT(hits, 100u) << preset.name;
     const double share = static_cast<double>(c.hits_fast) / static_cast<double>(c.hits_fast + c.hits_exact);
     EXPECT_GE(share, min_fast_share) << preset.name << ": the certified path decided too few hits";
+    if (want_tight) {
+      EXPECT_GT(c.hits_tight, 0u) << preset.name << ": the binary128 tier was not exercised";
+    }
   }
 }
 
 TEST(HitCertified, AgreesWithExactOnTheDefaultSet) {
   std::vector<qv::Vector> vs;
   qv::families()[0].generate(qv::GenOptions{}, [&](const qv::Vector& v) { vs.push_back(v); });
-  compare(vs, 0.9);
+  compare(vs, 0.9, false);
 }
 
 TEST(HitCertified, AgreesWithExactOn50QuadricScenes) {
@@ -90,7 +94,7 @@ TEST(HitCertified, AgreesWithExactOn50QuadricScenes) {
   opt.count = 400;
   std::vector<qv::Vector> vs;
   fam->generate(opt, [&](const qv::Vector& v) { vs.push_back(v); });
-  compare(vs, 0.25);
+  compare(vs, 0.95, true);
 }
 
 }  // namespace
