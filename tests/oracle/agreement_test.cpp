@@ -16,6 +16,7 @@
 #include <mutex>
 #include <thread>
 
+#include "quadcheck/vectors/generate.hpp"
 #include "support.hpp"
 
 namespace quadcheck::oracle {
@@ -281,6 +282,99 @@ TEST(Agreement, FilterMatchesExactOnAMillionVectors) {
                   static_cast<double>(fast_quads.load() + exact_quads.load() + 1));
   EXPECT_GT(exact_quads.load(), 0u);  // the adversarial vectors reach the exact path
   EXPECT_GT(fast_quads.load(), exact_quads.load());
+  std::printf("binary128 tier: quads %llu, references %llu\n", static_cast<unsigned long long>(c.quads_tight),
+              static_cast<unsigned long long>(c.outputs_tight));
+  EXPECT_GT(c.quads_tight, 0u);
+  EXPECT_GT(c.outputs_tight, 0u);
+}
+
+// The binary128 tier (fast.hpp, tight_coeffs) on the vectors it exists for:
+// rays grazing a quadric, so that disc is 2^-12 .. 2^-46 of B^2 and stage
+// 1's double bound (28u (M_B^2 + 4 M_A M_C)) leaves the disc's sign, the
+// roots' eps tests or the words open. Every decision and word of both
+// references, and the judge's class, must equal force_exact's; the tier must
+// decide most of them (the exact fallback is what is left). Boundary
+// vectors the tier must NOT decide ride along: the exactly tangent ray
+// (disc == 0 exactly, a double root) and a root exactly at eps.
+TEST(Agreement, Binary128TierMatchesExactOnGrazingRays) {
+  Rng r{0x5EEDu};
+  Options fast, exact;
+  exact.force_exact = true;
+  reset_counters();
+  std::uint64_t mismatches = 0, vectors_made = 0, tangent = 0;
+  for (int i = 0; i < 20000; ++i) {
+    vectors::Vector v;
+    const auto c = point(r, 5);
+    const float rad = r.range(0.5, 3);
+    const int kind = r.below(4);
+    Coeffs q = shape(r, c, {1, 1, 1}, rad * rad, false);  // sphere
+    if (kind == 1) q = shape(r, c, {r.range(0.5, 2), r.range(0.5, 2), r.range(0.5, 2)}, rad, true);  // ellipsoid
+    if (kind == 2)
+      for (auto& w : q) w = -w;  // A < 0
+    v.quads.push_back(q);
+    std::array<float, 3> other{};
+    if (r.chance(0.5)) v.quads.push_back(typical_quadric(r, &other));
+    // A ray along x at height c_y + rad (1 - 2^-k): disc ~ 2^-k of B^2.
+    const int k = 12 + r.below(35);
+    const double h = rad * (1 - (r.chance(0.5) ? 1 : -1) * std::ldexp(1.0, -k));
+    v.ray.direction = {1, static_cast<float>(r.tiny() * 1e-3), 0};
+    // From far away (2^4 .. 2^24), so that disc is also tiny beside M_B^2.
+    v.ray.origin = {static_cast<float>(c[0] - std::ldexp(r.range(1, 2), 4 + r.below(21))), static_cast<float>(c[1] + h),
+                    c[2]};
+    if (kind == 3) {
+      // Exactly tangent (disc == 0 exactly): unit sphere at 0, y = 1, along x.
+      q = vectors::Coeffs{1, 0, 0, 0, 1, 0, 0, 1, 0, -1};
+      v.quads[0] = q;
+      v.ray.origin = {-r.range(2, 20), 1.0F, 0.0F};
+      v.ray.direction = {1, 0, 0};
+      ++tangent;
+    }
+    v.num_quads = static_cast<std::int32_t>(v.quads.size());
+    ++vectors_made;
+    const Analysis a = analyze(v, fast);
+    const Analysis b = analyze(v, exact);
+    bool ok = a.domain == b.domain && same_ref(a.exact_kernel, b.exact_kernel) &&
+              same_ref(a.geometric, b.geometric) && a.quads.size() == b.quads.size();
+    for (std::size_t x = 0; ok && x < a.quads.size(); ++x) ok = same_quad(a.quads[x], b.quads[x]);
+    if (i % 4 == 0) {
+      const vectors::Result res = testing::model_result(v);
+      const Judgement jf = judge(v, res, fast), je = judge(v, res, exact);
+      ok = ok && jf.cls == je.cls && jf.cls != Class::kUnexplained && jf.hit_errors.same_hit == je.hit_errors.same_hit &&
+           jf.hit_errors.t.within == je.hit_errors.t.within;
+    }
+    if (!ok && mismatches++ < 10) dump(v, "binary128 tier vs exact");
+  }
+  // 50-quadric camera scenes: grazing quadrics whose normal cancels (the
+  // gradient ~1e-4 against a point ~5), where stage 1's root is too wide for
+  // the words.
+  const vectors::Family* fam = vectors::find_family("mixed");
+  ASSERT_NE(fam, nullptr);
+  vectors::GenOptions go;
+  go.rays = "camera";
+  go.quads_per_vector = 50;
+  go.count = 300;
+  fam->generate(go, [&](const vectors::Vector& v) {
+    ++vectors_made;
+    const Analysis a = analyze(v, fast);
+    const Analysis b = analyze(v, exact);
+    bool ok = a.domain == b.domain && same_ref(a.exact_kernel, b.exact_kernel) &&
+              same_ref(a.geometric, b.geometric) && a.quads.size() == b.quads.size();
+    for (std::size_t x = 0; ok && x < a.quads.size(); ++x) ok = same_quad(a.quads[x], b.quads[x]);
+    if (!ok && mismatches++ < 10) dump(v, "binary128 tier vs exact (mixed scene)");
+  });
+  const Counters cn = counters();
+  std::printf("grazing: %llu vectors (%llu exactly tangent); binary128 tier: quads %llu, references %llu, hits %llu; "
+              "exact: quads %llu, references %llu, hits %llu\n",
+              static_cast<unsigned long long>(vectors_made), static_cast<unsigned long long>(tangent),
+              static_cast<unsigned long long>(cn.quads_tight), static_cast<unsigned long long>(cn.outputs_tight),
+              static_cast<unsigned long long>(cn.hits_tight), static_cast<unsigned long long>(cn.quads_exact),
+              static_cast<unsigned long long>(cn.outputs_exact), static_cast<unsigned long long>(cn.hits_exact));
+  EXPECT_EQ(mismatches, 0u);
+  EXPECT_GT(cn.quads_tight, 1000u);  // the tier decides (disc sign, eps tests) ...
+  EXPECT_GT(cn.outputs_tight, 20u);  // ... and words
+  EXPECT_GT(cn.hits_tight, 20u);
+  // The tangent quarter (disc exactly 0) must reach exact arithmetic: in both runs.
+  EXPECT_GE(cn.quads_exact, 2 * tangent);
 }
 
 }  // namespace
