@@ -27,6 +27,10 @@ Sign to_sign(int s) { return s < 0 ? Sign::kNeg : (s > 0 ? Sign::kPos : Sign::kZ
 
 // One quadric's working state during an analysis.
 struct QuadState {
+  // User-provided: value-initialising a vector of these then runs only the
+  // member initialisers below, not a zero fill of the whole object first
+  // (GCC emitted a `rep stos` per element: a fifth of reference()'s time).
+  QuadState() {}
   const float* q = nullptr;
   QuadInfo info;
   bool fast = false;   // the filter decided; the intervals below are valid
@@ -450,8 +454,10 @@ Analysis analyze_impl(const vectors::Vector& v, const Options& opt, bool want_a,
   }
   if (want_a) fill_reference(Which::kExactKernel, qs, scan(qs, true, v.ray, opt.force_exact), v, opt, an.exact_kernel);
   if (want_b) fill_reference(Which::kGeometric, qs, scan(qs, false, v.ray, opt.force_exact), v, opt, an.geometric);
-  an.quads.reserve(n);
-  for (auto& s : qs) an.quads.push_back(s.info);
+  if (want_a && want_b) {  // reference() returns one reference and drops the rest
+    an.quads.reserve(n);
+    for (auto& s : qs) an.quads.push_back(s.info);
+  }
   return an;
 }
 
