@@ -87,7 +87,9 @@ bool decide_from(QuadState& s, const CoeffEnclosure& c, double eps) {
     s.linear = lin;
     return true;
   }
-  if (c.sd == 2 || c.sd == 0) return false;  // a double root is left to exact arithmetic
+  // A double root only when the disc is known to be exactly 0 (exact_coeffs_q);
+  // else it is left to exact arithmetic.
+  if (c.sd == 2 || (c.sd == 0 && !c.disc_exact)) return false;
   if (c.sd < 0) {
     qi.sign_a = to_sign(c.sa), qi.sign_disc = Sign::kNeg;
     return true;
@@ -97,21 +99,25 @@ bool decide_from(QuadState& s, const CoeffEnclosure& c, double eps) {
   const Iv sm = c.sa > 0 ? re.t0 : re.t1, lg = c.sa > 0 ? re.t1 : re.t0;
   const int cs = iv_vs(sm, eps), cg = iv_vs(lg, eps);
   if (cs == 0 || cg == 0) return false;
-  qi.sign_a = to_sign(c.sa), qi.sign_disc = Sign::kPos;
+  qi.sign_a = to_sign(c.sa), qi.sign_disc = to_sign(c.sd);
   qi.smaller_vs_eps = to_sign(cs), qi.larger_vs_eps = to_sign(cg);
   s.smaller = sm, s.larger = lg;
   return true;
 }
 
 // The filter: stage 1 in double, then the binary128 tier where it cannot
-// decide. True when every decision is certain.
+// decide, then binary128 where it is exact (exact_coeffs_q: an exactly zero
+// or tiny disc with short operands). True when every decision is certain.
 bool fast_decide(QuadState& s, const core::Ray& ray, double eps) {
   const FastCoeffs fc = fast_coeffs(s.q, ray);
   QuadInfo& qi = s.info;
   qi.A = fc.A, qi.A_err = fc.eA, qi.B = fc.B, qi.B_err = fc.eB;
   qi.C = fc.C, qi.C_err = fc.eC, qi.disc = fc.D, qi.disc_err = fc.eD;
   if (decide_from(s, coeff_enclosure(fc), eps)) return true;
-  if (!decide_from(s, tight_coeffs(s.q, ray), eps)) return false;
+  CoeffEnclosure x;
+  if (!decide_from(s, tight_coeffs(s.q, ray), eps) &&
+      (!exact_coeffs_q(s.q, ray, &x) || !decide_from(s, x, eps)))
+    return false;
   s.tight = true;
   bump(cells().quads_tight);
   return true;

@@ -274,6 +274,7 @@ struct CoeffEnclosure {
   int sa = 2, sb = 2, sc = 2, sd = 2;  // -1, 0, +1, or 2 = undecided (as sign_with_bound)
   Iv A, B, C, D;
   bool bpos = true;  // the computed B >= 0 (the sign used in q)
+  bool disc_exact = false;  // sd == 0 is an exact zero disc (a double root), not just "B = C = 0"
 };
 
 // Stage 1's (the intervals enclose_roots uses).
@@ -354,6 +355,89 @@ inline CoeffEnclosure tight_coeffs(const float* q, const core::Ray& ray) {
   return t;
 }
 
+
+// ---- Exactly, in binary128, where that is exact -----------------------------
+//
+// Every term of A, B and C (distributing b (px dy + dx py) and the like) is a
+// product of at most three floats and a power of two: at most 72 significant
+// bits, exact in binary128. Their exact sum is kept as a nonoverlapping
+// expansion (Shewchuk's Grow-Expansion: Knuth's TwoSum, s = fl(a + b),
+// bb = s - a, e = (a - (s - bb)) + (b - bb), gives a + b = s + e exactly
+// under round-to-nearest without overflow; zero components dropped); the
+// sum is exact in binary128 when at most one component is left (cancelling
+// terms of huge magnitude, e.g. a far origin, leave one). With A, B and C
+// exact, disc = B B - 4 A C is the exact sum of Dekker's products (Veltkamp's
+// split with 2^57 + 1: a b = p + e exactly in radix 2 without underflow or
+// overflow), again an expansion: its sign is its largest component's, zero
+// included, and its value is enclosed by the outward sum of its components.
+// So tangent rays (disc exactly 0: a double root) and discs below the tier's
+// bound are decided without GMP when A, B and C are exact in binary128.
+struct Expansion {
+  Quad c[16];  // nonoverlapping, increasing magnitude; at most one per term added
+  int m = 0;
+  void add(Quad v) {
+    int k = 0;
+    for (int i = 0; i < m; ++i) {
+      const Quad a = v, b = c[i], sum = a + b, bv = sum - a, err = (a - (sum - bv)) + (b - bv);
+      v = sum;
+      if (err != 0) c[k++] = err;
+    }
+    if (v != 0) c[k++] = v;
+    m = k;
+  }
+  int sign() const { return m == 0 ? 0 : (c[m - 1] > 0 ? 1 : -1); }
+};
+
+inline void two_prod(Quad a, Quad b, Quad* p, Quad* e) {
+  const Quad k = static_cast<Quad>(0x1p57) + 1;
+  const Quad ca = k * a, ah = ca - (ca - a), al = a - ah;
+  const Quad cb = k * b, bh = cb - (cb - b), bl = b - bh;
+  *p = a * b;
+  *e = (((ah * bh - *p) + ah * bl) + al * bh) + al * bl;
+}
+
+// A binary128 value rounded outward to double (a point when exact).
+inline Iv iv_of_exact_quad(Quad v) {
+  const double d = static_cast<double>(v);
+  if (static_cast<Quad>(d) == v) return Iv{d, d};
+  return Iv{next_down(d), next_up(d)};
+}
+
+// The exact signs and enclosures of A, B, C and disc when A, B and C are
+// exact in binary128 (above); false otherwise.
+inline bool exact_coeffs_q(const float* q, const core::Ray& ray, CoeffEnclosure* out) {
+  using namespace core::layout;
+  const Quad a = q[kA], b = q[kB], c = q[kC], d = q[kD], e = q[kE];
+  const Quad f = q[kF], g = q[kG], h = q[kH], i = q[kI], j = q[kJ];
+  const Quad px = ray.origin[0], py = ray.origin[1], pz = ray.origin[2];
+  const Quad dx = ray.direction[0], dy = ray.direction[1], dz = ray.direction[2];
+  Expansion A, B, C;
+  for (const Quad t : {a * dx * dx, 2 * b * dx * dy, 2 * c * dx * dz, e * dy * dy, 2 * f * dy * dz, h * dz * dz})
+    A.add(t);
+  for (const Quad t : {a * px * dx, b * px * dy, b * dx * py, c * px * dz, c * dx * pz, d * dx, e * py * dy,
+                       f * py * dz, f * dy * pz, g * dy, h * pz * dz, i * dz})
+    B.add(2 * t);
+  for (const Quad t : {a * px * px, 2 * b * px * py, 2 * c * px * pz, 2 * d * px, e * py * py, 2 * f * py * pz,
+                       2 * g * py, h * pz * pz, 2 * i * pz, j})
+    C.add(t);
+  if (A.m > 1 || B.m > 1 || C.m > 1) return false;
+  const Quad Av = A.m ? A.c[0] : 0, Bv = B.m ? B.c[0] : 0, Cv = C.m ? C.c[0] : 0;
+  Quad t[4];
+  two_prod(Bv, Bv, &t[0], &t[1]);
+  two_prod(-4 * Av, Cv, &t[2], &t[3]);  // -4 A exact (a power of two)
+  Expansion D;
+  for (const Quad v : t) D.add(v);
+  CoeffEnclosure r;
+  r.sa = A.sign(), r.sb = B.sign(), r.sc = C.sign(), r.sd = D.sign();
+  r.A = iv_of_exact_quad(Av), r.B = iv_of_exact_quad(Bv), r.C = iv_of_exact_quad(Cv);
+  Iv dv{0.0, 0.0};
+  for (int k = 0; k < D.m; ++k) dv = iv_add(dv, iv_of_exact_quad(D.c[k]));
+  r.D = dv;
+  r.bpos = Bv >= 0;
+  r.disc_exact = true;
+  *out = r;
+  return true;
+}
 
 // The exact hit for an enclosure t of the exact root: the point p = o + t d,
 // the half gradient n = rows (p, 1) (the kernel's matrix rows,

@@ -302,6 +302,7 @@ TEST(Agreement, Binary128TierMatchesExactOnGrazingRays) {
   exact.force_exact = true;
   reset_counters();
   std::uint64_t mismatches = 0, vectors_made = 0, tangent = 0;
+  std::uint64_t fast_quads = 0, fast_exact_quads = 0, tangent_exact_quads = 0;  // the default (filtered) runs
   for (int i = 0; i < 20000; ++i) {
     vectors::Vector v;
     const auto c = point(r, 5);
@@ -331,7 +332,11 @@ TEST(Agreement, Binary128TierMatchesExactOnGrazingRays) {
     }
     v.num_quads = static_cast<std::int32_t>(v.quads.size());
     ++vectors_made;
+    const std::uint64_t before = counters().quads_exact;
     const Analysis a = analyze(v, fast);
+    fast_exact_quads += counters().quads_exact - before;
+    fast_quads += a.quads.size();
+    if (kind == 3) tangent_exact_quads += counters().quads_exact - before;
     const Analysis b = analyze(v, exact);
     bool ok = a.domain == b.domain && same_ref(a.exact_kernel, b.exact_kernel) &&
               same_ref(a.geometric, b.geometric) && a.quads.size() == b.quads.size();
@@ -373,8 +378,14 @@ TEST(Agreement, Binary128TierMatchesExactOnGrazingRays) {
   EXPECT_GT(cn.quads_tight, 1000u);  // the tier decides (disc sign, eps tests) ...
   EXPECT_GT(cn.outputs_tight, 20u);  // ... and words
   EXPECT_GT(cn.hits_tight, 20u);
-  // The tangent quarter (disc exactly 0) must reach exact arithmetic: in both runs.
-  EXPECT_GE(cn.quads_exact, 2 * tangent);
+  // The exactly tangent rays (disc exactly 0, short operands) are decided in
+  // binary128 exactly (fast.hpp, exact_coeffs_q), not by GMP; on the grazing
+  // rays the exact fallback is what is left.
+  std::printf("default runs: %llu quadrics, %llu by exact arithmetic (%llu in the tangent vectors)\n",
+              static_cast<unsigned long long>(fast_quads), static_cast<unsigned long long>(fast_exact_quads),
+              static_cast<unsigned long long>(tangent_exact_quads));
+  EXPECT_EQ(tangent_exact_quads, 0u);
+  EXPECT_LT(fast_exact_quads * 20, fast_quads);
 }
 
 }  // namespace

@@ -224,12 +224,21 @@ TEST(Taxonomy, GeomNormalReversed) {
 }
 
 // Double root: sphere from (-5,1,0) along +x touches at t = 5, (0,1,0). The
-// filter cannot certify disc == 0; exact arithmetic does. No divergence.
+// double bounds cannot certify disc == 0; binary128, where A, B, C and disc
+// are exact (fast.hpp, exact_coeffs_q), does, without GMP; force_exact
+// agrees. No divergence.
 TEST(Taxonomy, TangentAgrees) {
-  const Judgement j = run(make({kSphere}, {{-5, 1, 0}, {1, 0, 0}}));
+  const vectors::Vector v = make({kSphere}, {{-5, 1, 0}, {1, 0, 0}});
+  const Judgement j = run(v);
   EXPECT_EQ(j.cls, Class::kAgreesExactly) << j.explanation;
   EXPECT_EQ(j.quads[0].sign_disc, Sign::kZero);
-  EXPECT_TRUE(j.quads[0].exact_path);
+  EXPECT_FALSE(j.quads[0].exact_path);
+  Options exact;
+  exact.force_exact = true;
+  const Analysis e = analyze(v, exact);
+  EXPECT_TRUE(e.quads[0].exact_path);
+  EXPECT_EQ(e.quads[0].sign_disc, Sign::kZero);
+  for (std::size_t k = 0; k < 8; ++k) EXPECT_EQ(u(e.geometric.words[k]), u(j.geometric.words[k])) << k;
   EXPECT_EQ(j.geometric.words[0], 5.0F);
   EXPECT_EQ(j.geometric.words[5], 1.0F);
 }
