@@ -356,24 +356,27 @@ inline CoeffEnclosure tight_coeffs(const float* q, const core::Ray& ray) {
 }
 
 
-// ---- Exactly, in binary128, where that is exact -----------------------------
+// ---- Exactly, in binary128 expansions ----------------------------------------
 //
 // Every term of A, B and C (distributing b (px dy + dx py) and the like) is a
 // product of at most three floats and a power of two: at most 72 significant
 // bits, exact in binary128. Their exact sum is kept as a nonoverlapping
 // expansion (Shewchuk's Grow-Expansion: Knuth's TwoSum, s = fl(a + b),
 // bb = s - a, e = (a - (s - bb)) + (b - bb), gives a + b = s + e exactly
-// under round-to-nearest without overflow; zero components dropped); the
-// sum is exact in binary128 when at most one component is left (cancelling
-// terms of huge magnitude, e.g. a far origin, leave one). With A, B and C
-// exact, disc = B B - 4 A C is the exact sum of Dekker's products (Veltkamp's
-// split with 2^57 + 1: a b = p + e exactly in radix 2 without underflow or
-// overflow), again an expansion: its sign is its largest component's, zero
-// included, and its value is enclosed by the outward sum of its components.
-// So tangent rays (disc exactly 0: a double root) and discs below the tier's
-// bound are decided without GMP when A, B and C are exact in binary128.
+// under round-to-nearest without overflow; zero components dropped), whose
+// sign is its largest component's. disc = B B - 4 A C is then the exact sum
+// of Dekker's products of the components (Veltkamp's split with 2^57 + 1:
+// a b = p + e exactly in radix 2 without underflow or overflow), again an
+// expansion. No underflow: every component is a multiple of 2^-448 (sums
+// and TwoSum errors of multiples of 2^k are multiples of 2^k), every product
+// and Dekker error a multiple of 2^-896, all far above binary128's 2^-16382;
+// no overflow: magnitudes stay below 2^800. So the signs of A, B, C and disc,
+// zero included, are exact for every finite input; the values are enclosed
+// by the outward double sums of their components. Used where both tiers'
+// bounds fail (tangent rays: disc exactly 0, a double root; discs below the
+// binary128 bound), before GMP.
 struct Expansion {
-  Quad c[16];  // nonoverlapping, increasing magnitude; at most one per term added
+  Quad c[40];  // nonoverlapping, increasing magnitude; at most one per term added
   int m = 0;
   void add(Quad v) {
     int k = 0;
@@ -386,6 +389,14 @@ struct Expansion {
     m = k;
   }
   int sign() const { return m == 0 ? 0 : (c[m - 1] > 0 ? 1 : -1); }
+  Iv enclosure() const {
+    Iv r{0.0, 0.0};
+    for (int k = 0; k < m; ++k) {
+      const double d = static_cast<double>(c[k]);
+      r = iv_add(r, static_cast<Quad>(d) == c[k] ? Iv{d, d} : Iv{next_down(d), next_up(d)});
+    }
+    return r;
+  }
 };
 
 inline void two_prod(Quad a, Quad b, Quad* p, Quad* e) {
@@ -396,15 +407,9 @@ inline void two_prod(Quad a, Quad b, Quad* p, Quad* e) {
   *e = (((ah * bh - *p) + ah * bl) + al * bh) + al * bl;
 }
 
-// A binary128 value rounded outward to double (a point when exact).
-inline Iv iv_of_exact_quad(Quad v) {
-  const double d = static_cast<double>(v);
-  if (static_cast<Quad>(d) == v) return Iv{d, d};
-  return Iv{next_down(d), next_up(d)};
-}
-
-// The exact signs and enclosures of A, B, C and disc when A, B and C are
-// exact in binary128 (above); false otherwise.
+// The exact signs and enclosures of A, B, C and disc (above). False when
+// disc's 2 (m_B^2 + m_A m_C) terms would not fit the expansion's storage
+// (A, B, C with many components: the caller falls back to GMP).
 inline bool exact_coeffs_q(const float* q, const core::Ray& ray, CoeffEnclosure* out) {
   using namespace core::layout;
   const Quad a = q[kA], b = q[kB], c = q[kC], d = q[kD], e = q[kE];
@@ -420,22 +425,21 @@ inline bool exact_coeffs_q(const float* q, const core::Ray& ray, CoeffEnclosure*
   for (const Quad t : {a * px * px, 2 * b * px * py, 2 * c * px * pz, 2 * d * px, e * py * py, 2 * f * py * pz,
                        2 * g * py, h * pz * pz, 2 * i * pz, j})
     C.add(t);
-  if (A.m > 1 || B.m > 1 || C.m > 1) return false;
-  const Quad Av = A.m ? A.c[0] : 0, Bv = B.m ? B.c[0] : 0, Cv = C.m ? C.c[0] : 0;
-  Quad t[4];
-  two_prod(Bv, Bv, &t[0], &t[1]);
-  two_prod(-4 * Av, Cv, &t[2], &t[3]);  // -4 A exact (a power of two)
+  // Each product adds two terms; the expansion holds at most as many
+  // components as terms added.
+  if (2 * (B.m * B.m + A.m * C.m) > 40) return false;
   Expansion D;
-  for (const Quad v : t) D.add(v);
-  CoeffEnclosure r;
-  r.sa = A.sign(), r.sb = B.sign(), r.sc = C.sign(), r.sd = D.sign();
-  r.A = iv_of_exact_quad(Av), r.B = iv_of_exact_quad(Bv), r.C = iv_of_exact_quad(Cv);
-  Iv dv{0.0, 0.0};
-  for (int k = 0; k < D.m; ++k) dv = iv_add(dv, iv_of_exact_quad(D.c[k]));
-  r.D = dv;
-  r.bpos = Bv >= 0;
-  r.disc_exact = true;
-  *out = r;
+  Quad p, r;
+  for (int x = 0; x < B.m; ++x)
+    for (int y = 0; y < B.m; ++y) two_prod(B.c[x], B.c[y], &p, &r), D.add(p), D.add(r);
+  for (int x = 0; x < A.m; ++x)
+    for (int y = 0; y < C.m; ++y) two_prod(-4 * A.c[x], C.c[y], &p, &r), D.add(p), D.add(r);  // -4 a exact
+  CoeffEnclosure res;
+  res.sa = A.sign(), res.sb = B.sign(), res.sc = C.sign(), res.sd = D.sign();
+  res.A = A.enclosure(), res.B = B.enclosure(), res.C = C.enclosure(), res.D = D.enclosure();
+  res.bpos = res.sb >= 0;
+  res.disc_exact = true;
+  *out = res;
   return true;
 }
 
