@@ -243,8 +243,18 @@ bool check_hit_tier(const vectors::Vector& v, const core::Trace& tr, const core:
   RootEnclosure re;
   if (!enclose_roots_from(c, &re)) return false;
   bc.same_hit = true;
-  const Iv t = kernel_t0 ? re.t0 : re.t1;
-  if (!certified_field(tr.t_final, b.t, t, &bc.t)) return false;
+  Iv t = kernel_t0 ? re.t0 : re.t1;
+  if (!certified_field(tr.t_final, b.t, t, &bc.t)) {
+    // The kernel's t inside the root's enclosure: its error may be exactly 0.
+    // It is when t_final is exactly a root (root_is_float) and not the other
+    // root (outside the other's enclosure); then the root is the point t_final.
+    const double k = tr.t_final;
+    const Iv other = kernel_t0 ? re.t1 : re.t0;
+    if (!(t.lo <= k && k <= t.hi) || (other.lo <= k && k <= other.hi) || root_is_float(q, v.ray, tr.t_final) != 1)
+      return false;
+    t = iv_point(k);
+    if (!certified_field(tr.t_final, b.t, t, &bc.t)) return false;
+  }
   const HitEnclosure h = enclose_hit_affine(q, v.ray, t);
   for (std::size_t k = 0; k < 3; ++k)
     if (!certified_field(tr.point[k], b.point[k], h.p[k], &bc.point[k])) return false;

@@ -443,15 +443,59 @@ inline bool exact_coeffs_q(const float* q, const core::Ray& ray, CoeffEnclosure*
   return true;
 }
 
+// Whether the float k is exactly a root of the exact A t^2 + B t + C: the
+// sign of A k^2 + B k + C from the expansions of A, B, C (exact_coeffs_q),
+// each component times k by Dekker's products, summed as an expansion.
+// Returns 1 (k is a root), 0 (it is not), -1 (does not fit the storage).
+inline int root_is_float(const float* q, const core::Ray& ray, float kf) {
+  using namespace core::layout;
+  const Quad a = q[kA], b = q[kB], c = q[kC], d = q[kD], e = q[kE];
+  const Quad f = q[kF], g = q[kG], h = q[kH], i = q[kI], j = q[kJ];
+  const Quad px = ray.origin[0], py = ray.origin[1], pz = ray.origin[2];
+  const Quad dx = ray.direction[0], dy = ray.direction[1], dz = ray.direction[2];
+  Expansion A, B, F;
+  for (const Quad t : {a * dx * dx, 2 * b * dx * dy, 2 * c * dx * dz, e * dy * dy, 2 * f * dy * dz, h * dz * dz})
+    A.add(t);
+  for (const Quad t : {a * px * dx, b * px * dy, b * dx * py, c * px * dz, c * dx * pz, d * dx, e * py * dy,
+                       f * py * dz, f * dy * pz, g * dy, h * pz * dz, i * dz})
+    B.add(2 * t);
+  for (const Quad t : {a * px * px, 2 * b * px * py, 2 * c * px * pz, 2 * d * px, e * py * py, 2 * f * py * pz,
+                       2 * g * py, h * pz * pz, 2 * i * pz, j})
+    F.add(t);  // C
+  if (F.m + 4 * A.m + 2 * B.m > 40) return -1;
+  const Quad k = kf;
+  Quad p, r, p2, r2;
+  for (int x = 0; x < B.m; ++x) two_prod(B.c[x], k, &p, &r), F.add(p), F.add(r);
+  for (int x = 0; x < A.m; ++x) {
+    two_prod(A.c[x], k, &p, &r);
+    two_prod(p, k, &p2, &r2), F.add(p2), F.add(r2);
+    two_prod(r, k, &p2, &r2), F.add(p2), F.add(r2);
+  }
+  return F.m == 0 ? 1 : 0;
+}
+
 // The exact hit for an enclosure t of the exact root: the point p = o + t d,
 // the half gradient n = rows (p, 1) (the kernel's matrix rows,
 // core::layout::kGradientRows) and |n|^2, from the unflushed input words.
 struct HitEnclosure {
   Iv p[3], n[3], norm2;
 };
+// When t is the point of a float value (an exactly known root, see
+// root_is_float), t d_k is exact in double (24 + 24 bits) and o_k + t d_k is
+// a point when TwoSum finds no error.
 inline HitEnclosure enclose_hit(const float* q, const core::Ray& ray, const Iv& t) {
   HitEnclosure h;
-  for (std::size_t k = 0; k < 3; ++k) h.p[k] = iv_add(iv_point(ray.origin[k]), iv_scale(t, ray.direction[k]));
+  const bool float_point = t.lo == t.hi && static_cast<double>(static_cast<float>(t.lo)) == t.lo;
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (float_point) {
+      const double a = ray.origin[k], b = t.lo * ray.direction[k], sum = a + b, bv = sum - a;
+      if ((a - (sum - bv)) + (b - bv) == 0) {
+        h.p[k] = iv_point(sum);
+        continue;
+      }
+    }
+    h.p[k] = iv_add(iv_point(ray.origin[k]), iv_scale(t, ray.direction[k]));
+  }
   for (std::size_t r = 0; r < 3; ++r) {
     Iv acc = iv_point(q[core::layout::kGradientRows[r][3]]);
     for (std::size_t k = 0; k < 3; ++k) acc = iv_add(acc, iv_scale(h.p[k], q[core::layout::kGradientRows[r][k]]));

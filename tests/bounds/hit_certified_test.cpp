@@ -97,4 +97,37 @@ TEST(HitCertified, AgreesWithExactOn50QuadricScenes) {
   compare(vs, 0.95, true);
 }
 
+// A root that is exactly a float (the unit sphere from (-3, 0, 0) along +x:
+// t = 2, hit (-1, 0, 0)): the kernel's t lies inside the root's enclosure,
+// so only an exact test says its error is 0. oracle::check_hit_certified
+// decides it in binary128 expansions (fast.hpp, root_is_float), without GMP,
+// with the exact check_hit's fields.
+TEST(HitCertified, ExactFloatRootWithoutExactArithmetic) {
+  qv::Vector v;
+  v.id = "float-root";
+  v.quads = {qv::Coeffs{1, 0, 0, 0, 1, 0, 0, 1, 0, -1}};
+  v.num_quads = 1;
+  v.ray.origin = {-3, 0, 0};
+  v.ray.direction = {1, 0, 0};
+  qo::Options opt;
+  qc::Trace tr;
+  qc::evaluate(v.input(), opt.profile, &tr);
+  ASSERT_EQ(tr.t_final, 2.0F);
+  const qo::VectorBounds b = qo::bound(v, tr, opt.profile);
+  const qo::Reference ra = qo::reference(v, qo::Which::kExactKernel, opt);
+  qo::reset_counters();
+  const qo::HitCheck f = qo::check_hit_certified(v, tr, opt.profile, b, ra);
+  const qo::Counters c = qo::counters();
+  EXPECT_EQ(c.hits_fast, 1u);
+  EXPECT_EQ(c.hits_exact, 0u);
+  const qo::HitCheck e = qo::check_hit(v, tr, opt.profile, b, ra);
+  ASSERT_TRUE(f.same_hit && e.same_hit);
+  EXPECT_EQ(f.t.observed, 0.0);
+  same_field(f.t, e.t, tr.t_final, "t");
+  for (std::size_t k = 0; k < 3; ++k) {
+    same_field(f.point[k], e.point[k], tr.point[k], "point " + std::to_string(k));
+    same_field(f.normal[k], e.normal[k], 0, "normal " + std::to_string(k));
+  }
+}
+
 }  // namespace
