@@ -2,7 +2,8 @@
 # fuzz/nightly_test.sh BUILD_DIR - the test of scripts/nightly.sh (ctest
 # fuzz_nightly_script, labels fuzz, nightly, nightly-fuzz) on a tiny budget,
 # with the libFuzzer build BUILD_DIR (the `fuzz` preset):
-#  1. a night of profile_spec and nightly_selftest (planted failures): the
+#  1. a night of profile_spec (2 processes side by side, executions summed)
+#     and nightly_selftest (planted failures): the
 #     job exits 1, both planted checks are new findings (one regression input
 #     each, however many crash files the workers wrote), each regression input
 #     reproduces its check, the summary has execs/s, coverage, features and
@@ -19,6 +20,7 @@ D=$(mktemp -d "${TMPDIR:-/tmp}/quadcheck-nightly-test.XXXXXX")
 trap 'rm -rf "$D"' EXIT
 export QUADCHECK_NIGHTLY_DIR="$D/state" QUADCHECK_NIGHTLY_BUILD="$build" QUADCHECK_NIGHTLY_NO_BUILD=1
 export QUADCHECK_NIGHTLY_REGRESSIONS="$D/regressions" QUADCHECK_NIGHTLY_FORK=2 QUADCHECK_NIGHTLY_MINIMIZE_RUNS=2000
+export QUADCHECK_NIGHTLY_PARSER_PROCS=2
 fail() { echo "FAIL: $*" >&2; exit 1; }
 night() {  # night SECONDS LOG TARGET...: one run of the job; sets rc, shows its output
   local secs=$1 log=$2
@@ -53,8 +55,14 @@ S="$D/state/nights/$night/summary.json"
 jq -e '.targets | length == 2' "$S" >/dev/null || fail "summary does not list both targets"
 jq -e '.targets[] | select(.target == "profile_spec") | .executions > 1000 and .execs_per_sec > 0 and .coverage > 0
        and .features > 0 and .corpus_after > 0 and .parser_budget_execs == 300000
-       and .executions >= 300000 and .parser_budget_met' "$S" >/dev/null ||
+       and .executions >= 300000 and .parser_budget_met and .processes == 2 and .fork == 0' "$S" >/dev/null ||
   fail "profile_spec: missing executions, coverage or features: $(jq -c '.targets[0]' "$S")"
+# The parser ran as 2 processes side by side, and the executions are their sum.
+plog="$D/state/nights/$night/logs/profile_spec.log"
+grep -q "process 2 of 2" "$plog" || fail "profile_spec did not run as 2 processes"
+sum=$(grep -E '^== round [0-9]+, process' "$plog" | sed -E 's/.* ([0-9]+) executions ==$/\1/' | awk '{s += $1} END {print s + 0}')
+jq -e --argjson s "$sum" '.targets[] | select(.target == "profile_spec") | .executions == $s' "$S" >/dev/null ||
+  fail "profile_spec: executions are not the sum of the processes' ($sum)"
 jq -e '[.targets[] | select(.target == "nightly_selftest") | .new_findings[].check] | sort ==
        ["planted check A", "planted check B at N"]' "$S" >/dev/null ||
   fail "the two planted checks are not exactly the new findings: $(jq -c '.targets[1].new_findings' "$S")"

@@ -24,6 +24,15 @@
 #                              says whether it was met (parser_budget_met)
 #   QUADCHECK_NIGHTLY_FORK     libFuzzer -fork=N workers, default nproc; 0 runs
 #                              one process (which stops at the first finding)
+#   QUADCHECK_NIGHTLY_PARSER_PROCS  the parser targets run as N independent
+#                              processes (no fork mode: its workers reload the
+#                              corpus, which costs these fast targets most of
+#                              their time), default nproc
+#   QUADCHECK_NIGHTLY_FAST_ASAN  1 (default): while fuzzing, ASan keeps no
+#                              allocation stacks and does not fill new memory
+#                              (malloc_context_size=0:max_malloc_fill_size=0,
+#                              1.7x the executions of the parser); triage
+#                              reruns every finding with ASAN_OPTIONS as set
 #   QUADCHECK_NIGHTLY_BUILD    the libFuzzer build directory, default build/fuzz;
 #                              QUADCHECK_NIGHTLY_NO_BUILD=1 uses it as it is
 #   QUADCHECK_NIGHTLY_REGRESSIONS  where findings go, default fuzz/regressions
@@ -57,6 +66,7 @@ parser_seconds=${QUADCHECK_NIGHTLY_PARSER_SECONDS:-$seconds}
 parser_execs=${QUADCHECK_NIGHTLY_PARSER_EXECS:-10000000}
 parser_max_seconds=${QUADCHECK_NIGHTLY_PARSER_MAX_SECONDS:-$((4 * parser_seconds))}
 fork=${QUADCHECK_NIGHTLY_FORK:-$(nproc)}
+parser_procs=${QUADCHECK_NIGHTLY_PARSER_PROCS:-$(nproc)}
 build=${QUADCHECK_NIGHTLY_BUILD:-build/fuzz}
 regressions=${QUADCHECK_NIGHTLY_REGRESSIONS:-fuzz/regressions}
 all_targets=(${QUADCHECK_NIGHTLY_TARGETS:-vector_reader kernel_diff oracle_judge profile_spec})
@@ -72,6 +82,8 @@ if [ "${QUADCHECK_NIGHTLY_NO_BUILD:-0}" != 1 ]; then
 fi
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1:quarantine_size_mb=64}
+fuzz_asan=$ASAN_OPTIONS
+if [ "${QUADCHECK_NIGHTLY_FAST_ASAN:-1}" = 1 ]; then fuzz_asan="$ASAN_OPTIONS:malloc_context_size=0:max_malloc_fill_size=0"; fi
 
 # write_atomic DEST: stdin to DEST through a temporary file and a rename.
 write_atomic() {
@@ -231,9 +243,16 @@ for t in "${targets[@]}"; do
   dict=()
   [ -f "fuzz/$t.dict" ] && dict=(-dict="fuzz/$t.dict")
   mode=()
-  if [ "$fork" -gt 0 ]; then mode=(-fork="$fork" -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1); fi
+  procs=1
+  if is_parser "$t"; then
+    procs=$parser_procs
+  elif [ "$fork" -gt 0 ]; then
+    mode=(-fork="$fork" -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)
+  fi
   before=$(find "$D/corpus/$t" -type f | wc -l)
-  echo "== nightly: $t for ${secs}s (corpus $before inputs, fork ${fork}) =="
+  how="fork ${fork}"
+  [ ${#mode[@]} -gt 0 ] || how="$procs process(es)"
+  echo "== nightly: $t for ${secs}s (corpus $before inputs, $how) =="
   log="$night/logs/$t.log"
   start=$(date +%s)
   # A parser target runs in rounds until it has QUADCHECK_NIGHTLY_PARSER_EXECS
@@ -246,19 +265,37 @@ for t in "${targets[@]}"; do
   while :; do
     round=$((round + 1))
     rstart=$(date +%s)
-    set +e
-    "$exe" "${mode[@]}" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-      -artifact_prefix="$D/artifacts/$t/" "${dict[@]}" "$D/work/$t" "$D/corpus/$t" "fuzz/corpus/$t" >"$log.round" 2>&1
-    rc=$?
-    set -e
+    # $procs processes side by side (1 unless a parser target), each writing
+    # its new inputs into work/T; rc is the first non-zero exit status.
+    pids=()
+    for w in $(seq 1 "$procs"); do
+      ASAN_OPTIONS=$fuzz_asan "$exe" "${mode[@]}" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 \
+        -print_final_stats=1 -artifact_prefix="$D/artifacts/$t/" "${dict[@]}" \
+        "$D/work/$t" "$D/corpus/$t" "fuzz/corpus/$t" >"$log.round.$w" 2>&1 &
+      pids+=($!)
+    done
+    rc=0
+    for p in "${pids[@]}"; do
+      set +e
+      wait "$p"
+      prc=$?
+      set -e
+      [ "$rc" -ne 0 ] || rc=$prc
+    done
     relapsed=$(( $(date +%s) - rstart ))
-    # The round's executions: the last status line "#N ..." (one process or fork mode).
-    rexecs=$(grep -oE '^#[0-9]+' "$log.round" | tr -d '#' | sort -n | tail -n1 || true)
-    rexecs=${rexecs:-0}
+    # The round's executions: per process, its last status line "#N ..." (one
+    # process or fork mode), summed over the processes.
+    rexecs=0
+    for w in $(seq 1 "$procs"); do
+      n=$(grep -oE '^#[0-9]+' "$log.round.$w" | tr -d '#' | sort -n | tail -n1 || true)
+      rexecs=$((rexecs + ${n:-0}))
+      { echo "== round $round, process $w of $procs: ${secs}s asked, ${relapsed}s, ${n:-0} executions =="
+        cat "$log.round.$w"; } >>"$log"
+      rm -f "$log.round.$w"
+    done
     execs=$((execs + rexecs))
-    { echo "== round $round: ${secs}s asked, ${relapsed}s, $rexecs executions =="; cat "$log.round"; } >>"$log"
     is_parser "$t" || break
-    [ "$fork" -gt 0 ] || [ "$rc" -eq 0 ] || break  # one process stops at a finding
+    [ ${#mode[@]} -gt 0 ] || [ "$rc" -eq 0 ] || break  # a process stops at a finding
     [ "$execs" -lt "$parser_execs" ] || break
     spent=$(( $(date +%s) - start ))
     [ "$spent" -lt "$parser_max_seconds" ] && [ "$rexecs" -gt 0 ] || break
@@ -268,7 +305,6 @@ for t in "${targets[@]}"; do
     [ "$secs" -le $((parser_max_seconds - spent)) ] || secs=$((parser_max_seconds - spent))
     echo "   $t: $execs of $parser_execs executions after round $round; another ${secs}s"
   done
-  rm -f "$log.round"
   elapsed=$(( $(date +%s) - start ))
   merge "$t" "$exe" >>"$added"
   after=$(find "$D/corpus/$t" -type f | wc -l)
@@ -278,19 +314,20 @@ for t in "${targets[@]}"; do
   findings=$(triage "$t" "$exe" | jq -s '.')
   n_new=$(echo "$findings" | jq '[.[] | select(.new)] | length')
   new_findings=$((new_findings + n_new))
-  # The last status line (of the last round): "#N ... cov: C ft: F" (one process) or "#N: cov: C ft: F" (fork mode).
-  status=$(grep -E '^#[0-9]+.*cov: [0-9]+ ft: [0-9]+' "$log" | tail -n1 || true)
-  cov=$(echo "$status" | sed -nE 's/.*cov: ([0-9]+).*/\1/p')
-  ft=$(echo "$status" | sed -nE 's/.*ft: ([0-9]+).*/\1/p')
+  # Coverage and features: the highest of the status lines "#N ... cov: C ft: F"
+  # (one process) or "#N: cov: C ft: F" (fork mode), over rounds and processes.
+  status=$(grep -E '^#[0-9]+.*cov: [0-9]+ ft: [0-9]+' "$log" || true)
+  cov=$(echo "$status" | sed -nE 's/.*cov: ([0-9]+).*/\1/p' | sort -n | tail -n1)
+  ft=$(echo "$status" | sed -nE 's/.*ft: ([0-9]+).*/\1/p' | sort -n | tail -n1)
   budget=null
   if is_parser "$t"; then budget=$parser_execs; fi
   jq -n --arg t "$t" --argjson rc "$rc" --argjson secs "$elapsed" --argjson execs "${execs:-0}" \
     --argjson cov "${cov:-0}" --argjson ft "${ft:-0}" --argjson before "$before" --argjson after "$after" \
-    --argjson fork "$fork" --argjson budget "$budget" --argjson findings "$findings" \
+    --argjson fork "$( [ ${#mode[@]} -gt 0 ] && echo "$fork" || echo 0)" --argjson procs "$procs" --argjson budget "$budget" --argjson findings "$findings" \
     --argjson classes "$(cat "$D/classes/$t.json")" --arg stamp "$stamp" '
     {target: $t, exit_status: $rc, seconds: $secs, executions: $execs,
      execs_per_sec: (if $secs > 0 then ($execs / $secs | floor) else $execs end),
-     coverage: $cov, features: $ft, corpus_before: $before, corpus_after: $after, fork: $fork,
+     coverage: $cov, features: $ft, corpus_before: $before, corpus_after: $after, fork: $fork, processes: $procs,
      parser_budget_execs: $budget,
      parser_budget_met: (if $budget == null then null else $execs >= $budget end),
      new_findings: [$findings[] | select(.new)], duplicate_findings: [$findings[] | select(.new | not)],
