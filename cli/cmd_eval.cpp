@@ -20,6 +20,7 @@
 #include "quadcheck/vectors/digest.hpp"
 #include "quadcheck/vectors/io.hpp"
 #include "quadcheck/vectors/shard.hpp"
+#include "shard_flag.hpp"
 
 namespace quadcheck::cli {
 namespace {
@@ -87,7 +88,7 @@ struct EvalArgs {
   std::string engine = "batch";  // core backend: batch (SIMD) or scalar; the words are the same
   unsigned threads = 1;
   bool no_skip = false;  // batch engine: no certified skipping of quadrics (the same bytes)
-  std::string shard;  // "K/N": only shard K of N of the input (vectors/shard.hpp); empty: all
+  qv::Shard shard;  // --shard K/N: only shard K of N of the input (vectors/shard.hpp); 1/1: all
 };
 
 // Vectors evaluated per block by the batch core.
@@ -113,13 +114,11 @@ int run_eval(const EvalArgs& a) {
     throw qv::InputError(a.in, 1, e.what());
   }
   qv::Shard pick;  // the positions of this file evaluated
-  if (!a.shard.empty()) {
-    const auto s = qv::parse_shard(a.shard);
-    if (!s) throw std::runtime_error("quadcheck eval: bad --shard \"" + a.shard + "\" (K/N with 1 <= K <= N)");
+  if (!a.shard.whole()) {
     if (!shard.whole())
-      throw qv::InputError(a.in, 1, "the file is already shard " + shard.text() + " of a set; --shard " + a.shard +
-                                        " splits whole sets only");
-    shard = pick = *s;
+      throw qv::InputError(a.in, 1, "the file is already shard " + shard.text() + " of a set; --shard " +
+                                        a.shard.text() + " splits whole sets only");
+    shard = pick = a.shard;
   }
   nlohmann::ordered_json params;
   params["input"] = a.in;
@@ -225,7 +224,7 @@ void register_eval(CLI::App& app) {
                 "Core backend, batch engine: evaluate every quadric for every ray, without the "
                 "certified skipping of quadrics a camera ray certainly misses (core/skip.hpp); the "
                 "result file is the same");
-  cmd->add_option("--shard", args->shard,
+  add_shard_flag(cmd, &args->shard,
                   "Evaluate only shard K of N (K/N) of a whole vector set: the vectors at positions p with "
                   "p % N == K - 1, recorded in the header (judge --shard K/N pairs them with the vectors); "
                   "a file written by gen --shard is evaluated whole and keeps its shard");

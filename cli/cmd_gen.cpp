@@ -9,6 +9,7 @@
 #include "quadcheck/vectors/generate.hpp"
 #include "quadcheck/vectors/io.hpp"
 #include "quadcheck/vectors/shard.hpp"
+#include "shard_flag.hpp"
 
 namespace quadcheck::cli {
 namespace {
@@ -18,7 +19,7 @@ struct GenArgs {
   std::uint64_t seed = 1;
   std::string family = "default";
   std::string set;  // --set gate: the gate set (gate/gate_set.hpp)
-  std::string shard;  // "K/N": only shard K of N (vectors/shard.hpp); empty: all
+  quadcheck::vectors::Shard shard;  // --shard K/N (vectors/shard.hpp); 1/1: all
   std::string rays = "camera";
   std::int64_t count = 400;
   int quads_per_vector = 1;
@@ -29,12 +30,7 @@ struct GenArgs {
 
 int run_gen(const GenArgs& a) {
   namespace qv = quadcheck::vectors;
-  qv::Shard shard;
-  if (!a.shard.empty()) {
-    const auto s = qv::parse_shard(a.shard);
-    if (!s) throw std::runtime_error("quadcheck gen: bad --shard \"" + a.shard + "\" (K/N with 1 <= K <= N)");
-    shard = *s;
-  }
+  const qv::Shard shard = a.shard;
   std::uint64_t pos = 0;  // in the whole set
   if (!a.set.empty()) {
     if (a.set != "gate") throw std::runtime_error("quadcheck gen: unknown set \"" + a.set + "\" (known: gate)");
@@ -104,7 +100,7 @@ void register_gen(CLI::App& app) {
   cmd->add_option("--family", args->family, "Generator family (see below)")->capture_default_str();
   cmd->add_option("--set", args->set,
                   "gate: the release gate set (deterministic, seeded, at most 20000 vectors; docs/gate.md)");
-  cmd->add_option("--shard", args->shard,
+  add_shard_flag(cmd, &args->shard,
                   "Write only shard K of N (K/N): the vectors at positions p with p % N == K - 1 of the "
                   "whole set, recorded in the header; eval and judge then know each vector's position "
                   "and `quadcheck merge` adds the shards' judge summaries");

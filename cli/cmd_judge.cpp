@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "judge_job.hpp"
+#include "shard_flag.hpp"
 #include "progress.hpp"
 #include "quadcheck/core/profile.hpp"
 #include "quadcheck/judge/judge.hpp"
@@ -90,8 +91,7 @@ qj::Summary run_judge_job(const JudgeArgs& a) {
                              "\" (enclosure or running)");
   job.opt.threads = a.threads;
   job.opt.batch = a.batch;
-  if (!a.shard.empty() && !parse_shard(a.shard, &job.shard_k, &job.shard_n))
-    throw std::runtime_error("quadcheck judge: bad --shard \"" + a.shard + "\" (K/N with 1 <= K <= N)");
+  job.shard = a.shard;
   auto progress = std::make_shared<Progress>("judge", "vectors");
   job.progress = [progress](std::uint64_t n, double f) { progress->update(n, f); };
   job.on_judgement = a.on_judgement;
@@ -153,7 +153,7 @@ void register_judge(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--threads,-t", args->threads, "Worker threads; 0 = one per hardware thread")
       ->capture_default_str();
-  cmd->add_option("--shard", args->shard,
+  add_shard_flag(cmd, &args->shard,
                   "Judge only shard K of N (K/N): the vectors at positions p with p % N == K - 1; "
                   "`quadcheck merge` adds the shards' summaries");
   cmd->add_option("--batch", args->batch, "Vectors read and judged at a time (bounds memory)")

@@ -5,7 +5,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
-#include <string_view>
 
 #include "quadcheck/judge/judge.hpp"
 #include "quadcheck/vectors/shard.hpp"
@@ -18,7 +17,7 @@ struct JudgeArgs {
   std::string out;         // judgement file; OUT.summary.json beside it
   std::string profile;     // empty: the results' own profile
   std::string bound_method = "enclosure";  // oracle::BoundMethod by name
-  std::string shard;       // "K/N"; empty: all
+  vectors::Shard shard;    // --shard K/N; 1/1: all
   unsigned threads = 0;    // 0: one per hardware thread
   std::size_t batch = 4096;
   bool fail_on_unexplained = false;
@@ -33,12 +32,5 @@ judge::Summary run_judge_job(const JudgeArgs& a);
 void print_judge_table(const judge::Summary& s);
 // Warnings on stderr for unexplained vectors and bound bugs; the exit status.
 int judge_exit_status(const JudgeArgs& a, const judge::Summary& s);
-
-// "K/N" with 1 <= K <= N (vectors/shard.hpp).
-inline bool parse_shard(std::string_view s, std::uint64_t* k, std::uint64_t* n) {
-  const auto sh = vectors::parse_shard(s);
-  if (sh) *k = sh->k, *n = sh->n;
-  return sh.has_value();
-}
 
 }  // namespace quadcheck::cli

@@ -124,9 +124,8 @@ Summary judge_pairs(std::span<const qv::Vector> vectors, std::span<const qv::Res
 Summary judge_files(const FileJob& job) {
   const Options& opt = job.opt;
   if (opt.batch == 0) throw std::runtime_error("quadcheck judge: --batch must be at least 1");
-  if (job.shard_n == 0 || job.shard_k == 0 || job.shard_k > job.shard_n)
-    throw std::runtime_error("quadcheck judge: bad shard " + std::to_string(job.shard_k) + "/" +
-                             std::to_string(job.shard_n));
+  if (job.shard.n == 0 || job.shard.k == 0 || job.shard.k > job.shard.n)
+    throw std::runtime_error("quadcheck judge: bad shard " + job.shard.text());
   const unsigned threads = thread_count(opt.threads);
   const std::string& in = job.vectors_file;
   const std::string& res = job.results_file;
@@ -144,7 +143,7 @@ Summary judge_files(const FileJob& job) {
       throw qv::InputError(r.path(), 1, e.what());
     }
   };
-  const qv::Shard vshard = shard_of(vin), rshard = shard_of(rin), jshard{job.shard_k, job.shard_n};
+  const qv::Shard vshard = shard_of(vin), rshard = shard_of(rin), jshard = job.shard;
   if (!vshard.whole() && !jshard.whole())
     throw qv::InputError(in, 1, "the file is already shard " + vshard.text() + " of a set; judge it without --shard");
   if (!rshard.whole() && rshard != vshard && rshard != jshard)

@@ -30,6 +30,7 @@
 
 #include "quadcheck/core/profile.hpp"
 #include "quadcheck/oracle/oracle.hpp"
+#include "quadcheck/vectors/shard.hpp"
 #include "quadcheck/vectors/vector.hpp"
 
 namespace quadcheck::judge {
@@ -119,7 +120,7 @@ struct FileJob {
   Options opt;          // opt.profile is ignored (see `profile`)
   // Shard k of n (1 <= k <= n): only vectors whose 0-based position p has
   // p % n == k - 1 are judged; n = 1 judges all.
-  std::uint64_t shard_k = 1, shard_n = 1;
+  vectors::Shard shard;
   Progress progress;
   OnJudgement on_judgement;
 };
