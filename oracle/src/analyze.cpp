@@ -23,6 +23,21 @@ namespace {
 
 void bump(std::atomic<std::uint64_t>& c) { c.fetch_add(1, std::memory_order_relaxed); }
 
+// Per-call tallies of the per-quadric and per-comparison counters, added to
+// the shared atomics once per call (a locked add per quadric cost ~7% of
+// reference() on 50-quadric scenes).
+struct Tally {
+  std::uint64_t quads_fast = 0, quads_exact = 0, quads_tight = 0, compares_fast = 0, compares_exact = 0;
+  void flush() const {
+    auto add = [](std::atomic<std::uint64_t>& c, std::uint64_t n) {
+      if (n) c.fetch_add(n, std::memory_order_relaxed);
+    };
+    add(cells().quads_fast, quads_fast), add(cells().quads_exact, quads_exact);
+    add(cells().quads_tight, quads_tight), add(cells().compares_fast, compares_fast);
+    add(cells().compares_exact, compares_exact);
+  }
+};
+
 Sign to_sign(int s) { return s < 0 ? Sign::kNeg : (s > 0 ? Sign::kPos : Sign::kZero); }
 
 // One quadric's working state during an analysis.
@@ -119,7 +134,6 @@ bool fast_decide(QuadState& s, const core::Ray& ray, double eps) {
       (!exact_coeffs_q(s.q, ray, &x) || !decide_from(s, x, eps)))
     return false;
   s.tight = true;
-  bump(cells().quads_tight);
   return true;
 }
 
@@ -167,40 +181,40 @@ void exact_decide(QuadState& s, const core::Ray& ray, const Dy& eps) {
 
 // sign(t_x - t_y) for two candidates.
 int compare(QuadState& x, Candidate cx, QuadState& y, Candidate cy, const core::Ray& ray,
-            bool force_exact) {
+            bool force_exact, Tally& tally) {
   if (!force_exact && x.fast && y.fast) {
     const Iv a = x.interval(cx), b = y.interval(cy);
-    if (a.hi < b.lo) return bump(cells().compares_fast), -1;
-    if (a.lo > b.hi) return bump(cells().compares_fast), 1;
+    if (a.hi < b.lo) return ++tally.compares_fast, -1;
+    if (a.lo > b.hi) return ++tally.compares_fast, 1;
   }
-  bump(cells().compares_exact);
+  ++tally.compares_exact;
   const ExactQuad& ex = x.exact(ray);
   const ExactQuad& ey = y.exact(ray);
   return cmp(exact_root(ex, cx), exact_root(ey, cy));
 }
 
 // sign(t_x - 1000000.125).
-int compare_cap(QuadState& x, Candidate cx, const core::Ray& ray, bool force_exact) {
+int compare_cap(QuadState& x, Candidate cx, const core::Ray& ray, bool force_exact, Tally& tally) {
   if (!force_exact && x.fast) {
     const Iv a = x.interval(cx);
-    if (a.hi < kCap) return bump(cells().compares_fast), -1;
-    if (a.lo > kCap) return bump(cells().compares_fast), 1;
+    if (a.hi < kCap) return ++tally.compares_fast, -1;
+    if (a.lo > kCap) return ++tally.compares_fast, 1;
   }
-  bump(cells().compares_exact);
+  ++tally.compares_exact;
   static const Dy cap = dy_from_float(core::kInitialTFinal);
   return cmp(exact_root(x.exact(ray), cx), cap);
 }
 
 // The scan: the first of the smallest candidates; with_cap: below 1000000.125.
-int scan(std::vector<QuadState>& qs, bool kernel, const core::Ray& ray, bool force_exact) {
+int scan(std::vector<QuadState>& qs, bool kernel, const core::Ray& ray, bool force_exact, Tally& tally) {
   int win = -1;
   Candidate cw = Candidate::kNone;
   for (std::size_t x = 0; x < qs.size(); ++x) {
     const Candidate c = kernel ? qs[x].info.kernel_candidate : qs[x].info.truth_candidate;
     if (c == Candidate::kNone) continue;
     bool take;
-    if (win < 0) take = !kernel || compare_cap(qs[x], c, ray, force_exact) < 0;
-    else take = compare(qs[x], c, qs[static_cast<std::size_t>(win)], cw, ray, force_exact) < 0;
+    if (win < 0) take = !kernel || compare_cap(qs[x], c, ray, force_exact, tally) < 0;
+    else take = compare(qs[x], c, qs[static_cast<std::size_t>(win)], cw, ray, force_exact, tally) < 0;
     if (take) win = static_cast<int>(x), cw = c;
   }
   return win;
@@ -421,10 +435,12 @@ Domain domain_of(const vectors::Vector& v) {
   auto finite = [](float x) { return (core::bits(x) & core::kExpMask) != core::kExpMask; };
   for (std::size_t k = 0; k < 3; ++k)
     if (!finite(v.ray.origin[k]) || !finite(v.ray.direction[k])) return Domain::kNonFinite;
+  // Branch-free over the evaluated coefficients (no early exit, so the
+  // compiler vectorises it): an exponent field of all ones is inf or NaN.
+  std::uint32_t non_finite = 0;
   for (std::size_t x = 0; x < static_cast<std::size_t>(v.num_quads); ++x)
-    for (float c : v.quads[x])
-      if (!finite(c)) return Domain::kNonFinite;
-  return Domain::kOk;
+    for (float c : v.quads[x]) non_finite |= (core::bits(c) & core::kExpMask) == core::kExpMask;
+  return non_finite ? Domain::kNonFinite : Domain::kOk;
 }
 
 Analysis analyze_impl(const vectors::Vector& v, const Options& opt, bool want_a, bool want_b) {
@@ -443,23 +459,27 @@ Analysis analyze_impl(const vectors::Vector& v, const Options& opt, bool want_a,
     return an;
   }
   const double eps = epsilon(opt.profile);
-  const Dy eps_dy = dy_from_double(eps);
+  std::optional<Dy> eps_dy;  // only the exact path needs it (a GMP integer)
   const std::size_t n = static_cast<std::size_t>(v.num_quads);
   std::vector<QuadState> qs(n);
+  Tally tally;
   for (std::size_t x = 0; x < n; ++x) {
     QuadState& s = qs[x];
     s.q = v.quads[x].data();
     s.fast = !opt.force_exact && fast_decide(s, v.ray, eps);
     if (s.fast) {
-      bump(cells().quads_fast);
+      ++tally.quads_fast;
+      if (s.tight) ++tally.quads_tight;
     } else {
-      bump(cells().quads_exact);
-      exact_decide(s, v.ray, eps_dy);
+      ++tally.quads_exact;
+      if (!eps_dy) eps_dy = dy_from_double(eps);
+      exact_decide(s, v.ray, *eps_dy);
     }
     if (!derive(s.info)) throw std::logic_error("oracle: per-quadric case analysis incomplete");
   }
-  if (want_a) fill_reference(Which::kExactKernel, qs, scan(qs, true, v.ray, opt.force_exact), v, opt, an.exact_kernel);
-  if (want_b) fill_reference(Which::kGeometric, qs, scan(qs, false, v.ray, opt.force_exact), v, opt, an.geometric);
+  if (want_a) fill_reference(Which::kExactKernel, qs, scan(qs, true, v.ray, opt.force_exact, tally), v, opt, an.exact_kernel);
+  if (want_b) fill_reference(Which::kGeometric, qs, scan(qs, false, v.ray, opt.force_exact, tally), v, opt, an.geometric);
+  tally.flush();
   if (want_a && want_b) {  // reference() returns one reference and drops the rest
     an.quads.reserve(n);
     for (auto& s : qs) an.quads.push_back(s.info);
