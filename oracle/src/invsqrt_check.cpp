@@ -73,9 +73,11 @@ constexpr std::size_t kMaxU32Lanes = HWY_MAX_BYTES / sizeof(std::uint32_t);
 // for x = from_bits(u0 + i), i < n, wherever that is not a NaN; where it is,
 // the lane holds some NaN and the function returns true (the caller then
 // recomputes the NaN lanes with the scalar model). Lanes past n are computed
-// on the inputs that follow and not stored.
+// on the inputs that follow and not stored. ftz_is_ieee: the caller knows
+// that no operand or result of the row is subnormal (Worker::row says when),
+// so flushing changes nothing and ys_ftz gets the ieee results.
 bool EvalEven(std::uint32_t u0, std::uint32_t n, std::uint32_t* HWY_RESTRICT ys_ieee,
-              std::uint32_t* HWY_RESTRICT ys_ftz) {
+              std::uint32_t* HWY_RESTRICT ys_ftz, bool ftz_is_ieee) {
   const F32 df;
   const U32 du;
   const std::uint32_t L = static_cast<std::uint32_t>(hn::Lanes(df));
@@ -92,6 +94,18 @@ bool EvalEven(std::uint32_t u0, std::uint32_t n, std::uint32_t* HWY_RESTRICT ys_
     const auto y0 = hn::BitCast(df, hn::Sub(magic, hn::ShiftRight<1>(u)));
     // ieee: y0 * (1.5 - ((x * 0.5) * y0) * y0), each operation rounded once.
     const auto yi = hn::Mul(y0, hn::Sub(three_halves, hn::Mul(hn::Mul(hn::Mul(x, half), y0), y0)));
+    const auto bi = hn::BitCast(du, yi);
+    if (ftz_is_ieee) {
+      nan_any = hn::Or(nan_any, hn::VecFromMask(du, hn::RebindMask(du, hn::IsNaN(yi))));
+      if (i + L <= n) {
+        hn::StoreU(bi, du, ys_ieee + i);
+        hn::StoreU(bi, du, ys_ftz + i);
+      } else {
+        hn::Store(bi, du, ti);
+        for (std::uint32_t j = 0; i + j < n; ++j) ys_ieee[i + j] = ys_ftz[i + j] = ti[j];
+      }
+      continue;
+    }
     // ftz: the load of x and every result flushed (core::ArithPolicy::flush:
     // |v| < FLT_MIN becomes a zero of v's sign; NaN and zero pass unchanged).
     auto fl = [&](decltype(half) v) HWY_ATTR {
@@ -100,7 +114,7 @@ bool EvalEven(std::uint32_t u0, std::uint32_t n, std::uint32_t* HWY_RESTRICT ys_
     const auto hf = fl(hn::Mul(fl(x), half));
     const auto t2 = fl(hn::Mul(fl(hn::Mul(hf, y0)), y0));
     const auto yf = fl(hn::Mul(y0, fl(hn::Sub(three_halves, t2))));
-    const auto bi = hn::BitCast(du, yi), bf = hn::BitCast(du, yf);
+    const auto bf = hn::BitCast(du, yf);
     nan_any = hn::Or(nan_any, hn::VecFromMask(du, hn::RebindMask(du, hn::Or(hn::IsNaN(yi), hn::IsNaN(yf)))));
     if (i + L <= n) {
       hn::StoreU(bi, du, ys_ieee + i);
@@ -159,12 +173,15 @@ bool IsNegatedRow(const std::uint32_t* HWY_RESTRICT even, const std::uint32_t* H
 }
 
 // Bit 0: some y[i] (i < n) has biased exponent 0 or 255; bit 1: the y[i] do
-// not all have the same sign bit.
-std::uint32_t RowShape(const std::uint32_t* HWY_RESTRICT y, std::uint32_t n) {
+// not all have the same sign bit. lo / hi = min / max of the y[i] (as
+// unsigned), n >= 1.
+std::uint32_t RowShape(const std::uint32_t* HWY_RESTRICT y, std::uint32_t n, std::uint32_t* lo_out,
+                       std::uint32_t* hi_out) {
   const U32 du;
   const std::uint32_t L = static_cast<std::uint32_t>(hn::Lanes(du));
   const auto emask = hn::Set(du, core::kExpMask), zero = hn::Zero(du);
   auto bad = zero, vor = zero, vand = hn::Set(du, 0xFFFFFFFFu);
+  auto vmin = hn::Set(du, y[0]), vmax = vmin;
   std::uint32_t i = 0;
   for (; i + L <= n; i += L) {
     const auto v = hn::LoadU(du, y + i);
@@ -172,7 +189,10 @@ std::uint32_t RowShape(const std::uint32_t* HWY_RESTRICT y, std::uint32_t n) {
     bad = hn::Or(bad, hn::VecFromMask(du, hn::Or(hn::Eq(e, zero), hn::Eq(e, emask))));
     vor = hn::Or(vor, v);
     vand = hn::And(vand, v);
+    vmin = hn::Min(vmin, v);
+    vmax = hn::Max(vmax, v);
   }
+  std::uint32_t mn = hn::GetLane(hn::MinOfLanes(du, vmin)), mx = hn::GetLane(hn::MaxOfLanes(du, vmax));
   HWY_ALIGN std::uint32_t lo[kMaxU32Lanes], la[kMaxU32Lanes], lb[kMaxU32Lanes];
   hn::Store(vor, du, lo);
   hn::Store(vand, du, la);
@@ -188,31 +208,12 @@ std::uint32_t RowShape(const std::uint32_t* HWY_RESTRICT y, std::uint32_t n) {
     any_bad |= static_cast<std::uint32_t>(e == 0) | static_cast<std::uint32_t>(e == 255);
     all_or |= y[i];
     all_and &= y[i];
+    mn = y[i] < mn ? y[i] : mn;
+    mx = y[i] > mx ? y[i] : mx;
   }
+  *lo_out = mn;
+  *hi_out = mx;
   return (any_bad ? 1u : 0u) | ((((all_or ^ all_and) & core::kSignBit) != 0 ? 1u : 0u) << 1);
-}
-
-// lo / hi = min / max of a[0, n), n >= 1.
-void MinMaxU32(const std::uint32_t* HWY_RESTRICT a, std::uint32_t n, std::uint32_t* lo, std::uint32_t* hi) {
-  const U32 du;
-  const std::uint32_t L = static_cast<std::uint32_t>(hn::Lanes(du));
-  std::uint32_t l = a[0], h = a[0], i = 0;
-  if (n >= L) {
-    auto vl = hn::LoadU(du, a), vh = vl;
-    for (i = L; i + L <= n; i += L) {
-      const auto v = hn::LoadU(du, a + i);
-      vl = hn::Min(vl, v);
-      vh = hn::Max(vh, v);
-    }
-    l = hn::GetLane(hn::MinOfLanes(du, vl));
-    h = hn::GetLane(hn::MaxOfLanes(du, vh));
-  }
-  for (; i < n; ++i) {
-    l = a[i] < l ? a[i] : l;
-    h = a[i] > h ? a[i] : h;
-  }
-  *lo = l;
-  *hi = h;
 }
 
 // r[i] = double(from_bits(y[i])) * sq[i] - 1 (two roundings in double) for
@@ -298,7 +299,6 @@ HWY_EXPORT(EvalEven);
 HWY_EXPORT(NegateRow);
 HWY_EXPORT(IsNegatedRow);
 HWY_EXPORT(RowShape);
-HWY_EXPORT(MinMaxU32);
 HWY_EXPORT(RelErrRow);
 HWY_EXPORT(ScaleMismatches);
 HWY_EXPORT(KernelTarget);
@@ -613,17 +613,18 @@ struct Worker {
   std::array<std::array<std::array<std::uint32_t, kBlock>, 4>, 2> ref{};
   std::array<std::array<double, kBlock>, 2> ref_sqrt{};
   std::array<bool, 2> ref_ok{};
-  // The current row.
-  std::array<float, kBlock> xs{};
+  // The current row: inputs row_base | (row_m_lo + i).
+  std::uint32_t row_base = 0, row_m_lo = 0;
   std::array<std::array<std::uint32_t, kBlock>, 4> ys{};
   std::array<double, kBlock> sq{}, rs{};
 
   ErrAcc& err_of(int v, bool normal) { return normal ? var[v].normal : var[v].subnormal; }
+  float x_at(std::uint32_t i) const { return core::from_bits(row_base | (row_m_lo + i)); }
 
   template <int V>
   void eval_row(std::uint32_t n) {
     for (std::uint32_t i = 0; i < n; ++i)
-      ys[V][i] = core::bits(core::inv_sqrt<VarArith<V>>(xs[i], core::InvSqrtRead::kLp64, kTop<V>));
+      ys[V][i] = core::bits(core::inv_sqrt<VarArith<V>>(x_at(i), core::InvSqrtRead::kLp64, kTop<V>));
   }
 
   // The odd variant V from the even one, V - 1: the negation where the even
@@ -634,7 +635,7 @@ struct Worker {
   void fix_nan_lanes(std::uint32_t n) {
     for (std::uint32_t i = 0; i < n; ++i)
       if (core::is_nan_bits(ys[V][i]))
-        ys[V][i] = core::bits(core::inv_sqrt<VarArith<V>>(xs[i], core::InvSqrtRead::kLp64, kTop<V>));
+        ys[V][i] = core::bits(core::inv_sqrt<VarArith<V>>(x_at(i), core::InvSqrtRead::kLp64, kTop<V>));
   }
 
   template <int V>
@@ -653,7 +654,7 @@ struct Worker {
     if (nan)
       for (std::uint32_t i = 0; i < n; ++i)
         if (core::is_nan_bits(ev[i]))
-          od[i] = core::bits(core::inv_sqrt<VarArith<V>>(xs[i], core::InvSqrtRead::kLp64, kTop<V>));
+          od[i] = core::bits(core::inv_sqrt<VarArith<V>>(x_at(i), core::InvSqrtRead::kLp64, kTop<V>));
   }
 
   // One input, one variant, everything: the reference path.
@@ -702,8 +703,9 @@ struct Worker {
 
   // Row [i0, n) of variant V, all outputs normal and of one sign, one input class.
   template <int V>
-  void fast_row(std::uint32_t base, std::uint32_t m_lo, std::uint32_t i0, std::uint32_t n, bool pf,
-                bool pos_normal) {
+  // lo / hi: the min / max encoding of y[i0, n).
+  void fast_row(std::uint32_t base, std::uint32_t m_lo, std::uint32_t i0, std::uint32_t n, std::uint32_t lo,
+                std::uint32_t hi, bool pf, bool pos_normal) {
     VariantAcc& a = var[V];
     const std::uint32_t* y = ys[V].data();
     const std::uint32_t u0 = base | (m_lo + i0), u1 = base | (m_lo + n - 1);
@@ -715,11 +717,6 @@ struct Worker {
     cell.first_input = std::min(cell.first_input, u0);
     cell.last_input = std::max(cell.last_input, u1);
     // Same sign: value order is encoding order (positive) or its reverse.
-    std::uint32_t lo = 0, hi = 0;
-    if (simd)
-      HWY_DYNAMIC_DISPATCH(MinMaxU32)(y + i0, n - i0, &lo, &hi);
-    else
-      min_max(y, i0, n, lo, hi);
     const std::uint32_t kmin = out_key(negative ? hi : lo, false), kmax = out_key(negative ? lo : hi, false);
     // Look for the (smallest) input attaining an extreme only when it can win.
     if (kmin <= a.min_key[c][o]) {
@@ -768,6 +765,40 @@ struct Worker {
     }
   }
 
+  // Row [i0, n) of variant V when every output is one encoding that is not a
+  // NaN and the inputs are not positive finite (no error to account): what
+  // note<V> does input by input, done once. (The negative inputs from about
+  // -2^-4 down give -inf or +inf on a whole row: a quarter of all inputs.)
+  // False, and nothing done, for any other row.
+  template <int V>
+  bool uniform_row(std::uint32_t base, std::uint32_t m_lo, std::uint32_t i0, std::uint32_t n, std::uint32_t lo,
+                   std::uint32_t hi) {
+    if (lo != hi || core::is_nan_bits(lo)) return false;
+    const std::uint32_t u0 = base | (m_lo + i0), u1 = base | (m_lo + n - 1);
+    const InClass ci = classify_input(u0);
+    if (classify_input(u1) != ci) return false;  // (finite inputs of one row: one class)
+    VariantAcc& a = var[V];
+    const int c = static_cast<int>(ci);
+    const int o = static_cast<int>(classify_output(lo));
+    Cell& cell = a.cells[c][o];
+    cell.count += n - i0;
+    cell.first_input = std::min(cell.first_input, u0);
+    cell.last_input = std::max(cell.last_input, u1);
+    // note<V> in ascending u: only the row's first input can set an extreme.
+    const std::uint32_t k = out_key(lo, false);
+    if (k < a.min_key[c][o] || (k == a.min_key[c][o] && u0 < cell.min_output_input)) {
+      a.min_key[c][o] = k;
+      cell.min_output = lo;
+      cell.min_output_input = u0;
+    }
+    if (k > a.max_key[c][o] || (k == a.max_key[c][o] && u0 < cell.max_output_input)) {
+      a.max_key[c][o] = k;
+      cell.max_output = lo;
+      cell.max_output_input = u0;
+    }
+    return true;
+  }
+
   template <int V>
   void account(std::uint32_t base, std::uint32_t m_lo, std::uint32_t n, bool pos_finite, bool pos_normal) {
     const std::uint32_t* y = ys[V].data();
@@ -780,9 +811,9 @@ struct Worker {
       i0 = 1;
     }
     if (i0 >= n) return;
-    std::uint32_t bad = 0, all_or = 0, all_and = 0xFFFFFFFFu;
+    std::uint32_t bad = 0, all_or = 0, all_and = 0xFFFFFFFFu, lo = 0, hi = 0;
     if (simd) {
-      bad = HWY_DYNAMIC_DISPATCH(RowShape)(y + i0, n - i0);  // bit 1: mixed signs
+      bad = HWY_DYNAMIC_DISPATCH(RowShape)(y + i0, n - i0, &lo, &hi);  // bit 1: mixed signs
       all_and = 0;
     } else {
       for (std::uint32_t i = i0; i < n; ++i) {
@@ -793,10 +824,14 @@ struct Worker {
       }
     }
     if (!bad && ((all_or ^ all_and) & core::kSignBit) == 0) {
-      fast_row<V>(base, m_lo, i0, n, pos_finite, pos_normal);
-    } else {
-      for (std::uint32_t i = i0; i < n; ++i) note<V>(base | (m_lo + i), y[i], sq[i], pos_finite, pos_normal);
+      if (!simd) min_max(y, i0, n, lo, hi);
+      fast_row<V>(base, m_lo, i0, n, lo, hi, pos_finite, pos_normal);
+      return;
     }
+    // The uniform rows with the SIMD passes only: --scalar keeps note<V> on
+    // them, so that tests/invsqrt's SIMD-against-scalar comparison checks it.
+    if (simd && !pos_finite && uniform_row<V>(base, m_lo, i0, n, lo, hi)) return;
+    for (std::uint32_t i = i0; i < n; ++i) note<V>(base | (m_lo + i), y[i], sq[i], pos_finite, pos_normal);
   }
 
   void compute_ref(int parity) {
@@ -849,7 +884,8 @@ struct Worker {
     const bool pos_finite = sign == 0 && e != 255;
     const bool pos_normal = pos_finite && e != 0;
     const int parity = static_cast<int>(e & 1u);
-    for (std::uint32_t i = 0; i < n; ++i) xs[i] = core::from_bits(base | (m_lo + i));
+    row_base = base;
+    row_m_lo = m_lo;
     // Input classes and the int32 read identity.
     {
       std::uint32_t mism = 0;
@@ -881,7 +917,13 @@ struct Worker {
       if (i < n) inputs[static_cast<int>(classify_input(base | (m_lo + i)))] += n - i;
     }
     if (simd) {
-      if (HWY_DYNAMIC_DISPATCH(EvalEven)(base | m_lo, n, ys[0].data(), ys[2].data())) {
+      // Positive x with biased exponent 2..254: x, x*0.5 >= 2^-126 and the
+      // estimate y0 are normal, (x*0.5)*y0 ~ sqrt(x)/2, t2 ~ 0.5, 1.5 - t2 ~ 1
+      // and y ~ y0 are normal by factors of 2^60 and more: nothing to flush.
+      // (Checked: tests/invsqrt's SIMD-against-scalar comparison, whose
+      // scalar passes flush every value, on the lowest and the largest binades.)
+      const bool ftz_is_ieee = sign == 0 && e >= 2 && e <= 254;
+      if (HWY_DYNAMIC_DISPATCH(EvalEven)(base | m_lo, n, ys[0].data(), ys[2].data(), ftz_is_ieee)) {
         fix_nan_lanes<0>(n);
         fix_nan_lanes<2>(n);
       }
@@ -905,7 +947,7 @@ struct Worker {
       const double* rq = ref_sqrt[parity].data() + (m_lo - block_m0);
       for (std::uint32_t i = 0; i < n; ++i) sq[i] = rq[i] * scale;
     } else if (pos_finite) {
-      for (std::uint32_t i = 0; i < n; ++i) sq[i] = std::sqrt(static_cast<double>(xs[i]));
+      for (std::uint32_t i = 0; i < n; ++i) sq[i] = std::sqrt(static_cast<double>(x_at(i)));
     }
     account<0>(base, m_lo, n, pos_finite, pos_normal);
     account<1>(base, m_lo, n, pos_finite, pos_normal);
