@@ -407,16 +407,13 @@ inline void two_prod(Quad a, Quad b, Quad* p, Quad* e) {
   *e = (((ah * bh - *p) + ah * bl) + al * bh) + al * bl;
 }
 
-// The exact signs and enclosures of A, B, C and disc (above). False when
-// disc's 2 (m_B^2 + m_A m_C) terms would not fit the expansion's storage
-// (A, B, C with many components: the caller falls back to GMP).
-inline bool exact_coeffs_q(const float* q, const core::Ray& ray, CoeffEnclosure* out) {
+// The exact A, B and C as expansions of their terms (above).
+inline void abc_expansions(const float* q, const core::Ray& ray, Expansion& A, Expansion& B, Expansion& C) {
   using namespace core::layout;
   const Quad a = q[kA], b = q[kB], c = q[kC], d = q[kD], e = q[kE];
   const Quad f = q[kF], g = q[kG], h = q[kH], i = q[kI], j = q[kJ];
   const Quad px = ray.origin[0], py = ray.origin[1], pz = ray.origin[2];
   const Quad dx = ray.direction[0], dy = ray.direction[1], dz = ray.direction[2];
-  Expansion A, B, C;
   for (const Quad t : {a * dx * dx, 2 * b * dx * dy, 2 * c * dx * dz, e * dy * dy, 2 * f * dy * dz, h * dz * dz})
     A.add(t);
   for (const Quad t : {a * px * dx, b * px * dy, b * dx * py, c * px * dz, c * dx * pz, d * dx, e * py * dy,
@@ -425,6 +422,14 @@ inline bool exact_coeffs_q(const float* q, const core::Ray& ray, CoeffEnclosure*
   for (const Quad t : {a * px * px, 2 * b * px * py, 2 * c * px * pz, 2 * d * px, e * py * py, 2 * f * py * pz,
                        2 * g * py, h * pz * pz, 2 * i * pz, j})
     C.add(t);
+}
+
+// The exact signs and enclosures of A, B, C and disc (above). False when
+// disc's 2 (m_B^2 + m_A m_C) terms would not fit the expansion's storage
+// (A, B, C with many components: the caller falls back to GMP).
+inline bool exact_coeffs_q(const float* q, const core::Ray& ray, CoeffEnclosure* out) {
+  Expansion A, B, C;
+  abc_expansions(q, ray, A, B, C);
   // Each product adds two terms; the expansion holds at most as many
   // components as terms added.
   if (2 * (B.m * B.m + A.m * C.m) > 40) return false;
@@ -448,20 +453,8 @@ inline bool exact_coeffs_q(const float* q, const core::Ray& ray, CoeffEnclosure*
 // each component times k by Dekker's products, summed as an expansion.
 // Returns 1 (k is a root), 0 (it is not), -1 (does not fit the storage).
 inline int root_is_float(const float* q, const core::Ray& ray, float kf) {
-  using namespace core::layout;
-  const Quad a = q[kA], b = q[kB], c = q[kC], d = q[kD], e = q[kE];
-  const Quad f = q[kF], g = q[kG], h = q[kH], i = q[kI], j = q[kJ];
-  const Quad px = ray.origin[0], py = ray.origin[1], pz = ray.origin[2];
-  const Quad dx = ray.direction[0], dy = ray.direction[1], dz = ray.direction[2];
   Expansion A, B, F;
-  for (const Quad t : {a * dx * dx, 2 * b * dx * dy, 2 * c * dx * dz, e * dy * dy, 2 * f * dy * dz, h * dz * dz})
-    A.add(t);
-  for (const Quad t : {a * px * dx, b * px * dy, b * dx * py, c * px * dz, c * dx * pz, d * dx, e * py * dy,
-                       f * py * dz, f * dy * pz, g * dy, h * pz * dz, i * dz})
-    B.add(2 * t);
-  for (const Quad t : {a * px * px, 2 * b * px * py, 2 * c * px * pz, 2 * d * px, e * py * py, 2 * f * py * pz,
-                       2 * g * py, h * pz * pz, 2 * i * pz, j})
-    F.add(t);  // C
+  abc_expansions(q, ray, A, B, F);  // F starts as C
   if (F.m + 4 * A.m + 2 * B.m > 40) return -1;
   const Quad k = kf;
   Quad p, r, p2, r2;
