@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The nightly fuzzing job with a persistent corpus (docs/fuzzing.md, "The
 # nightly job"). Each night builds on the one before: every target fuzzes
-# its persistent corpus in fork mode, the night's new inputs are merged into
+# its persistent corpus (in fork mode, or as one process per core for the
+# parser targets), the night's new inputs are merged into
 # that corpus (-merge=1: only inputs with new features are added, nothing is
 # ever deleted), every finding is minimised, deduplicated and written as a
 # regression input with a note, and a summary (JSON and Markdown) is written.
