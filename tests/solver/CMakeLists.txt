@@ -2,15 +2,16 @@
 # inputs gives the model's words; small queries of solve and equiv.
 quadcheck_add_test(NAME solver_unit_tests
   SOURCES symbolic_concrete_test.cpp solve_test.cpp
-  LIBS quadcheck::solver quadcheck::vectors quadcheck::core
+  LIBS quadcheck::solver quadcheck::gate quadcheck::vectors quadcheck::core
   LABELS unit)
 
-# Every 7th vector of the default set (about 3 minutes on 2 cores): nightly.
+# Every 7th vector of the default set and the whole gate set (minutes on 2 cores): nightly.
 quadcheck_add_test(NAME solver_concrete_nightly_test
   SOURCES symbolic_concrete_test.cpp
-  LIBS quadcheck::solver quadcheck::vectors quadcheck::core
+  LIBS quadcheck::solver quadcheck::gate quadcheck::vectors quadcheck::core
   LABELS nightly)
-target_compile_definitions(solver_concrete_nightly_test PRIVATE QUADCHECK_SOLVER_STRIDE=7)
+target_compile_definitions(solver_concrete_nightly_test PRIVATE QUADCHECK_SOLVER_STRIDE=7
+                                                                QUADCHECK_SOLVER_GATE_STRIDE=1)
 
 quadcheck_add_test(NAME solver_nightly_tests
   SOURCES solve_nightly_test.cpp

@@ -2,14 +2,19 @@
 // a constant, every term folded, so the 8 output words are numerals. They must
 // be the model's words bit for bit, under every preset profile, on a sample of
 // the default vector set (every QUADCHECK_SOLVER_STRIDE-th vector: 101 in the
-// default labels, 7 in the nightly build of this file) and on hand-made
-// special values.
+// default labels, 7 in the nightly build of this file), on the gate set
+// (`gen --set gate`: every QUADCHECK_SOLVER_GATE_STRIDE-th vector, 8 in the
+// default labels, every vector in the nightly build) and on hand-made special
+// values.
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <set>
+#include <string>
 #include <vector>
 
 #include "quadcheck/core/kernel.hpp"
+#include "quadcheck/gate/gate_set.hpp"
 #include "quadcheck/solver/symbolic.hpp"
 #include "quadcheck/vectors/generate.hpp"
 
@@ -19,6 +24,9 @@ namespace vectors = quadcheck::vectors;
 
 #ifndef QUADCHECK_SOLVER_STRIDE
 #define QUADCHECK_SOLVER_STRIDE 101
+#endif
+#ifndef QUADCHECK_SOLVER_GATE_STRIDE
+#define QUADCHECK_SOLVER_GATE_STRIDE 8
 #endif
 
 namespace {
@@ -84,6 +92,28 @@ TEST(SolverConcrete, DefaultSetSampleGivesTheModelsWords) {
   EXPECT_GT(checked, 20u);
   EXPECT_GT(hits, 5u);  // the sample covers hits, and misses
   EXPECT_LT(hits, checked);
+}
+
+TEST(SolverConcrete, GateSetGivesTheModelsWords) {
+  // The symbolic path evaluates 1..50 quadrics; the gate set's count vectors
+  // outside that range (num_quads 0, 51, negative) are the shell's status
+  // checks, which the symbolic call does not model (docs/solver.md).
+  const quadcheck::gate::GateSet set = quadcheck::gate::make_gate_set(1);
+  std::size_t seen = 0, checked = 0, hits = 0;
+  std::set<std::string> purposes;
+  for (const vectors::Vector& v : set.vectors) {
+    if (seen++ % QUADCHECK_SOLVER_GATE_STRIDE != 0) continue;
+    if (v.num_quads < 1 || v.num_quads > 50 || v.quads.size() != static_cast<std::size_t>(v.num_quads)) continue;
+    hits += core::evaluate(v.input()).hit();
+    purposes.insert(quadcheck::gate::purpose_of(v.id));
+    expect_same(v, checked);
+  }
+  EXPECT_GT(checked, set.vectors.size() / QUADCHECK_SOLVER_GATE_STRIDE - 10);
+  EXPECT_GT(hits, checked / 4);
+  EXPECT_LT(hits, checked);
+  // The sample reaches the purposes the solver's goals are about.
+  for (const char* p : {"eps_t0", "eps_t1", "disc_zero", "a_zero", "cap", "sep_nan", "sep_sub", "order", "hard"})
+    EXPECT_TRUE(purposes.count(p)) << p;
 }
 
 TEST(SolverConcrete, SpecialValuesGiveTheModelsWords) {
