@@ -14,6 +14,7 @@
 #include "commands.hpp"
 #include "quadcheck/core/profile.hpp"
 #include "quadcheck/solver/solve.hpp"
+#include "quadcheck/solver/version.hpp"
 #include "quadcheck/vectors/io.hpp"
 
 namespace quadcheck::cli {
@@ -84,14 +85,22 @@ int run_solve(const SolveArgs& a) {
 }
 
 struct EquivArgs {
-  std::string x, y, tmpl = "sphere", out;
+  std::string x, y, tmpl = "sphere", out, profile = "intended";
   double timeout = 60;
 };
 
+solver::Version version_arg(const std::string& flag, const std::string& text, const core::Profile& arith) {
+  std::string error;
+  const auto v = solver::parse_version(text, arith, &error);
+  if (!v) throw std::invalid_argument(flag + ": " + error);
+  return *v;
+}
+
 int run_equiv(const EquivArgs& a) {
-  const core::Profile px = profile_arg("X", a.x), py = profile_arg("Y", a.y);
+  const core::Profile arith = profile_arg("--profile", a.profile);
+  const solver::Version vx = version_arg("X", a.x, arith), vy = version_arg("Y", a.y, arith);
   const solver::Template& t = template_arg(a.tmpl);
-  const solver::Equivalence e = solver::equiv(px, py, t, a.timeout);
+  const solver::Equivalence e = solver::equiv(vx, vy, t, a.timeout);
   for (const auto& s : e.steps) std::printf("  %s\n", s.c_str());
   const char* word = e.verdict == solver::Verdict::kUnsat  ? "equivalent"
                      : e.verdict == solver::Verdict::kSat ? "different"
@@ -102,10 +111,10 @@ int run_equiv(const EquivArgs& a) {
   if (e.verdict == solver::Verdict::kUnknown) return kExitUnknown;
   if (!a.out.empty()) {
     write_vector(a.out, *e.vector, "quadcheck equiv",
-                 {{"x", core::to_spec(px)}, {"y", core::to_spec(py)}, {"template", a.tmpl},
+                 {{"x", a.x}, {"y", a.y}, {"profile", core::to_spec(arith)}, {"template", a.tmpl},
                   {"solver", solver::solver_name()}, {"seconds", e.seconds}, {"timeout", a.timeout},
-                  {"replayed", "core model, words differ"}});
-    std::printf("wrote %s (distinguishing vector, replayed through the model)\n", a.out.c_str());
+                  {"replayed", "words differ"}});
+    std::printf("wrote %s (distinguishing vector, replayed: the words differ)\n", a.out.c_str());
   }
   return kExitFailed;
 }
@@ -113,6 +122,18 @@ int run_equiv(const EquivArgs& a) {
 std::string goal_help() {
   std::string s = "Goal:";
   for (const auto& g : solver::goals()) s += "\n  " + std::string(g.name) + ": " + std::string(g.what);
+  return s;
+}
+std::string version_help() {
+  std::string s = "A version: a profile (name or spec: the model), a float variant (";
+  bool first = true;
+  for (const auto& v : variants::variants())
+    if (v.spec.precision == variants::Precision::kFloat) {
+      s += std::string(first ? "" : ", ") + std::string(v.name);
+      first = false;
+    }
+  s += "; run under --profile), or mutant:ID, a mutant of gate/mutation/mutate.py:";
+  for (const auto& m : solver::mutants()) s += "\n  mutant:" + std::string(m.id) + "  " + std::string(m.text);
   return s;
 }
 std::string template_help() {
@@ -140,11 +161,13 @@ void register_solve(CLI::App& app) {
 
 void register_equiv(CLI::App& app) {
   auto args = std::make_shared<EquivArgs>();
-  auto* cmd = app.add_subcommand("equiv", "Proves two profiles give the same 8 words on every input of a template "
-                                          "(local sub-expressions first, then the path), or finds a vector where "
-                                          "they differ. Exit 0 equivalent, 1 different, 3 unknown (time-out)");
-  cmd->add_option("X", args->x, "First profile (name or spec)")->required();
-  cmd->add_option("Y", args->y, "Second profile")->required();
+  auto* cmd = app.add_subcommand("equiv", "Proves two kernel versions (profiles, variants, mutants) give the same "
+                                          "8 words on every input of a template (local sub-expressions first, then "
+                                          "the path), or finds a vector where they differ. Exit 0 equivalent, "
+                                          "1 different, 3 unknown (time-out)");
+  cmd->add_option("X", args->x, version_help())->required();
+  cmd->add_option("Y", args->y, "Second version (as X)")->required();
+  cmd->add_option("--profile", args->profile, "Arithmetic of a variant or mutant (default intended)");
   cmd->add_option("--template", args->tmpl, template_help());
   cmd->add_option("--timeout", args->timeout, "Seconds per query (default 60)")->check(CLI::PositiveNumber);
   cmd->add_option("--out,-o", args->out, "Write the distinguishing vector here (replaced atomically)");

@@ -11,5 +11,5 @@ add_library(quadcheck_solver STATIC ${QUADCHECK_SOLVER_SOURCES})
 add_library(quadcheck::solver ALIAS quadcheck_solver)
 target_include_directories(quadcheck_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(quadcheck_solver SYSTEM PUBLIC ${Z3_INCLUDE_DIR})
-target_link_libraries(quadcheck_solver PUBLIC quadcheck::core quadcheck::vectors ${Z3_LIBRARY}
+target_link_libraries(quadcheck_solver PUBLIC quadcheck::core quadcheck::vectors quadcheck::variants ${Z3_LIBRARY}
                       PRIVATE quadcheck_warnings)

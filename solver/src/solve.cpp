@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "quadcheck/solver/symbolic.hpp"
+#include "quadcheck/solver/version.hpp"
 
 namespace quadcheck::solver {
 namespace {
@@ -77,6 +78,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Local queries are small (one sub-expression): a shorter limit, after which
+// the whole path decides.
+constexpr double kLocalTimeout = 5;
 
 const float kJustUnderInitial = std::nextafter(core::kInitialTFinal, 0.0F);
 
@@ -281,17 +286,115 @@ std::vector<std::pair<std::string, z3::expr>> local_queries(const core::Profile&
 
 }  // namespace
 
-Equivalence equiv(const core::Profile& pa, const core::Profile& pb, const Template& t, double timeout_s) {
+// Whether two versions give other words on `in` (the replay of a distinguishing vector).
+bool versions_differ(const Version& a, const Version& b, const core::KernelInput& in) {
+  const core::Output x = run(a, in), y = run(b, in);
+  if (x.status != y.status) return true;
+  for (std::size_t k = 0; k < x.words.size(); ++k)
+    if (!core::same_bits(x.words[k], y.words[k])) return true;
+  return false;
+}
+
+namespace {
+
+// The sub-expressions two versions on the variants path (variants, mutants)
+// differ in, over all their inputs, for what is not a profile option: the
+// candidate t_finals[x] over every quadric and ray (roots, far root, planes,
+// hoisting), the normal's scale over every |n|^2 (normalisation), each
+// epsilon test over every t (a mutant's compare).
+std::vector<std::pair<std::string, z3::expr>> local_variant_queries(const Version& a, const Version& b) {
+  std::vector<std::pair<std::string, z3::expr>> out;
+  const core::Profile& prof = a.profile;
+  const variants::Spec &sa = a.spec, &sb = b.spec;
+  with_sym_ops(prof, [&]<typename Base>() {
+    using Ops = typename VariantOpsOf<Base>::type;
+    using Scan = typename Ops::ValueOnly;
+    const bool cand = sa.roots != sb.roots || sa.far_root_fixed != sb.far_root_fixed || sa.planes != sb.planes ||
+                      sa.hoist != sb.hoist;
+    if (cand) {
+      std::array<Sym, kTemplateWords> w;
+      for (std::size_t k = 0; k < kTemplateWords; ++k)
+        w[k] = from_word(ctx().bv_const(("w" + std::to_string(k)).c_str(), 32));
+      core::BasicRay<Sym> ray;
+      for (std::size_t k = 0; k < 3; ++k) ray.origin[k] = w[k], ray.direction[k] = w[3 + k];
+      const Sym* q = w.data() + 6;
+      auto candidate = [&](const variants::Spec& s) {
+        std::optional<variants::Hoisted<Sym>> h;
+        if (s.hoist) h = variants::hoist_quadric<Scan>(q, ray.origin);
+        return variants::candidate<Scan>(q, ray, s, prof.eps, h ? &*h : nullptr);
+      };
+      const Sym ta = candidate(sa), tb = candidate(sb);
+      out.emplace_back("the candidate t_finals[x] over every quadric and ray (16 words)",
+                       !(ta.f.mk_is_nan() && tb.f.mk_is_nan()) && word(ta) != word(tb));
+    }
+    if (sa.normalise != sb.normalise) {
+      const Sym n2 = Ops::load(from_word(ctx().bv_const("n2", 32)));
+      out.emplace_back("the normal's scale over every |n|^2",
+                       word(variants::normalise<Ops>(n2, sa, prof).result) !=
+                           word(variants::normalise<Ops>(n2, sb, prof).result));
+    }
+    if (a.mutant != b.mutant) {
+      const Sym t = from_word(ctx().bv_const("t", 32));
+      for (const bool t0 : {false, true}) {
+        auto test = [&](const EpsMutant* m) {
+          if (m && m->t0 == t0) return compare_double(t, m->op, m->literal);
+          return t0 ? Scan::gt_double(t, core::kEpsilon) : Scan::lt_double(t, core::kEpsilon);
+        };
+        const bool touched = (a.mutant && a.mutant->t0 == t0) || (b.mutant && b.mutant->t0 == t0);
+        if (touched)
+          out.emplace_back(std::string(t0 ? "the t0 test (t0 > 0.0008)" : "the t1 test (t1 < 0.0008)") +
+                               " over every t",
+                           test(a.mutant) != test(b.mutant));
+      }
+    }
+  });
+  return out;
+}
+
+// Quadric 0's candidate differs between a and b: one takes it and the other
+// does not, or both take it at other t (nearest_step's test: t < the initial
+// t and t != 0).
+z3::expr candidates_differ(const Version& a, const Version& b, const SymInput& in) {
+  return with_sym_ops(a.profile, [&]<typename Base>() {
+    using Scan = MutantOps<typename VariantOpsOf<Base>::type::ValueOnly>;
+    auto cand = [&](const Version& v) {
+      MutantScope m(v.mutant);
+      std::optional<variants::Hoisted<Sym>> h;
+      if (v.spec.hoist) h = variants::hoist_quadric<Scan>(in.quads[0].data(), in.ray.origin);
+      return variants::candidate<Scan>(in.quads[0].data(), in.ray, v.spec, v.profile.eps, h ? &*h : nullptr);
+    };
+    auto taken = [&](const Sym& t) {
+      return Scan::both(Scan::lt(t, Scan::constant(core::kInitialTFinal)), Scan::ne(t, Scan::from_int(0)));
+    };
+    const Sym ta = cand(a), tb = cand(b);
+    return z3::expr(taken(ta) != taken(tb) || (taken(ta) && word(ta) != word(tb)));
+  });
+}
+
+}  // namespace
+
+Equivalence equiv(const Version& a, const Version& b, const Template& t, double timeout_s) {
   z3::context c;
   Scope scope(c);
   const auto t0 = Clock::now();
   Equivalence e;
   e.stage = "local";
   bool all_same = true;
-  for (const auto& [what, q] : local_queries(pa, pb)) {
-    const Answer a = check(q, {}, timeout_s);
-    e.steps.push_back("local " + step_line(what, a));
-    if (a.verdict != Verdict::kUnsat) all_same = false;
+  if (a.on_variants_path() != b.on_variants_path()) {
+    // The model's templates against the variants path: different code, so no
+    // sub-expression argument; the whole path decides.
+    e.steps.push_back("local: none (the model's path against a variant's: the whole path decides)");
+    all_same = false;
+  } else {
+    std::vector<std::pair<std::string, z3::expr>> qs = local_queries(a.profile, b.profile);
+    if (a.on_variants_path())
+      for (auto& q : local_variant_queries(a, b)) qs.push_back(std::move(q));
+    if (qs.empty()) e.steps.push_back("local: the same code under the same profile");
+    for (const auto& [what, q] : qs) {
+      const Answer ans = check(q, {}, std::min(timeout_s, kLocalTimeout));
+      e.steps.push_back("local " + step_line(what, ans));
+      if (ans.verdict != Verdict::kUnsat) all_same = false;
+    }
   }
   if (all_same) {
     e.verdict = Verdict::kUnsat;
@@ -299,22 +402,52 @@ Equivalence equiv(const core::Profile& pa, const core::Profile& pb, const Templa
     return e;
   }
   e.stage = "path";
-  const Built b = build(t);
-  const z3::expr q = b.finite && words_differ(evaluate(b.in, pa), evaluate(b.in, pb));
-  const Answer a = check(q, b.vars, timeout_s);
-  e.steps.push_back("path " + step_line(std::string("the 8 words on template ") + std::string(t.name), a));
-  e.verdict = a.verdict;
-  if (a.verdict == Verdict::kSat) {
-    vectors::Vector v = vector_of(t, a.values, "equiv-" + std::string(t.name));
-    GoalSpec g;
-    g.goal = Goal::kProfileDiff;
-    g.profile = pa;
-    g.other = pb;
-    if (!meets(g, v)) throw std::logic_error("solver: the distinguishing vector gives the same words on the model");
+  const Built bt = build(t);
+  if (a.on_variants_path() && b.on_variants_path() && a.spec.normalise == b.spec.normalise) {
+    // What differs is in the candidate (roots, far root, planes, hoisting, an
+    // epsilon test): with one quadric, the call's words are the same when
+    // both take it at the same t or both skip it (the scan, the hit and the
+    // words are the same code under the same profile). First that, smaller.
+    const Answer ans = check(bt.finite && candidates_differ(a, b, bt.in), bt.vars, timeout_s);
+    e.steps.push_back("path " + step_line(std::string("the candidate (taken, t) on template ") + std::string(t.name),
+                                          ans));
+    if (ans.verdict == Verdict::kUnsat) {
+      e.verdict = Verdict::kUnsat;
+      e.seconds = since(t0);
+      return e;
+    }
+    if (ans.verdict == Verdict::kSat) {
+      vectors::Vector v = vector_of(t, ans.values, "equiv-" + std::string(t.name));
+      if (versions_differ(a, b, v.input())) {
+        e.verdict = Verdict::kSat;
+        e.vector = std::move(v);
+        e.seconds = since(t0);
+        return e;
+      }
+      e.steps.push_back("path: that vector gives the same words on replay; the 8 words decide");
+    }
+  }
+  const z3::expr q = bt.finite && words_differ(run_symbolic(a, bt.in), run_symbolic(b, bt.in));
+  const Answer ans = check(q, bt.vars, timeout_s);
+  e.steps.push_back("path " + step_line(std::string("the 8 words on template ") + std::string(t.name), ans));
+  e.verdict = ans.verdict;
+  if (ans.verdict == Verdict::kSat) {
+    vectors::Vector v = vector_of(t, ans.values, "equiv-" + std::string(t.name));
+    if (!versions_differ(a, b, v.input()))
+      throw std::logic_error("solver: the distinguishing vector gives the same words on replay");
     e.vector = std::move(v);
   }
   e.seconds = since(t0);
   return e;
+}
+
+Equivalence equiv(const core::Profile& pa, const core::Profile& pb, const Template& t, double timeout_s) {
+  Version a, b;
+  a.name = core::to_spec(pa);
+  a.profile = pa;
+  b.name = core::to_spec(pb);
+  b.profile = pb;
+  return equiv(a, b, t, timeout_s);
 }
 
 }  // namespace quadcheck::solver

@@ -17,3 +17,10 @@ quadcheck_add_test(NAME solver_nightly_tests
   SOURCES solve_nightly_test.cpp
   LIBS quadcheck::solver quadcheck::vectors quadcheck::core
   LABELS nightly)
+
+# `quadcheck equiv` on variants and mutants: exit codes, nothing written on a
+# time-out or bad input, the mutant catalogue against mutate.py (a few seconds).
+add_test(NAME solver_equiv_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/equiv_cli.sh $<TARGET_FILE:quadcheck> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/equiv-cli)
+set_tests_properties(solver_equiv_cli PROPERTIES LABELS unit TIMEOUT 120)

@@ -5,6 +5,9 @@
 
 #include "quadcheck/core/kernel.hpp"
 #include "quadcheck/solver/solve.hpp"
+#include "quadcheck/solver/version.hpp"
+
+#include <string>
 
 namespace core = quadcheck::core;
 namespace solver = quadcheck::solver;
@@ -38,4 +41,20 @@ TEST(SolverEquiv, EpsilonDoubleAgainstFloatIsSeparatedByAVector) {
   ASSERT_TRUE(e.vector);
   const core::Output x = core::evaluate(e.vector->input(), a), y = core::evaluate(e.vector->input(), b);
   EXPECT_NE(core::bits(x.words[0]), core::bits(y.words[0]));
+}
+
+TEST(SolverEquiv, StableRootsDifferFromTheListingOnTheSphere) {
+  // Variants on the variants path: the candidate query finds where the
+  // stable roots round otherwise (about 40 s on 2 shared cores).
+  std::string error;
+  const core::Profile p = *core::parse_profile("intended");
+  const solver::Version a = *solver::parse_version("listing", p, &error);
+  const solver::Version b = *solver::parse_version("stable-roots", p, &error);
+  const solver::Equivalence e = solver::equiv(a, b, *solver::find_template("sphere"), kTimeout);
+  ASSERT_EQ(e.verdict, solver::Verdict::kSat);
+  ASSERT_TRUE(e.vector);
+  const core::Output x = solver::run(a, e.vector->input()), y = solver::run(b, e.vector->input());
+  bool differ = false;
+  for (std::size_t k = 0; k < 8; ++k) differ |= core::bits(x.words[k]) != core::bits(y.words[k]);
+  EXPECT_TRUE(differ);
 }

@@ -6,6 +6,7 @@
 
 #include "quadcheck/core/kernel.hpp"
 #include "quadcheck/solver/solve.hpp"
+#include "quadcheck/solver/version.hpp"
 
 namespace core = quadcheck::core;
 namespace solver = quadcheck::solver;
@@ -49,3 +50,87 @@ TEST(SolverEquiv, BeyondWordsWithTheSameBitZeroAreEquivalentLocally) {
   EXPECT_EQ(e.stage, "local");
 }
 
+
+// ---- Kernel versions: variants and mutants (solver/version.hpp) ---------------
+
+namespace {
+solver::Version version(const char* text, const char* arith = "intended") {
+  std::string error;
+  const auto v = solver::parse_version(text, *core::parse_profile(arith), &error);
+  EXPECT_TRUE(v) << error;
+  return v ? *v : solver::Version{};
+}
+}  // namespace
+
+TEST(SolverEquiv, ListingVariantIsTheModelOnTheWholePath) {
+  // The model's templates against the variants path: no local shortcut; the
+  // whole path on the general template (every word free) is proved the same.
+  for (const char* p : {"intended", "hw-ftz", "csim-lp64"}) {
+    const solver::Equivalence e =
+        solver::equiv(version(p), version("listing", p), *solver::find_template("general"), kTimeout);
+    EXPECT_EQ(e.verdict, solver::Verdict::kUnsat) << p;
+    EXPECT_EQ(e.stage, "path") << p;
+  }
+}
+
+TEST(SolverEquiv, EquivalentMutantsAreProvedLocally) {
+  // Listed in gate/mutation/equivalent.txt; the solver proves them.
+  for (const char* m : {"mutant:L131:lit:17:0.0008->0.0008F", "mutant:L127:ror:15:<-><=", "mutant:L131:ror:15:>->>="}) {
+    const solver::Equivalence e =
+        solver::equiv(version("listing", "csim-lp64"), version(m, "csim-lp64"), *solver::find_template("sphere"),
+                      kTimeout);
+    EXPECT_EQ(e.verdict, solver::Verdict::kUnsat) << m;
+    EXPECT_EQ(e.stage, "local") << m;
+  }
+}
+
+TEST(SolverEquiv, MutantThatDiffersGivesAReplayedVector) {
+  // `t1 < 0.0008F`: killed by eps_t1; the solver finds t1 = float(0.0008) itself.
+  const solver::Version a = version("listing", "csim-lp64");
+  const solver::Version b = version("mutant:L127:lit:17:0.0008->0.0008F", "csim-lp64");
+  const solver::Equivalence e = solver::equiv(a, b, *solver::find_template("sphere"), kTimeout);
+  ASSERT_EQ(e.verdict, solver::Verdict::kSat);
+  ASSERT_TRUE(e.vector);
+  const core::KernelInput in = e.vector->input();
+  core::Trace tr;
+  const core::Output m = core::evaluate(in, *core::parse_profile("csim-lp64"), &tr);
+  EXPECT_EQ(core::bits(tr.quads[0].t1), 0x3A51B717u);
+  const core::Output x = solver::run(a, in), y = solver::run(b, in);
+  EXPECT_EQ(core::bits(x.words[0]), core::bits(m.words[0]));  // the listing variant is the model here
+  EXPECT_NE(core::bits(x.words[0]), core::bits(y.words[0]));
+}
+
+TEST(SolverEquiv, TimeOutIsUnknownNeverEquivalent) {
+  const solver::Equivalence e =
+      solver::equiv(version("listing"), version("stable-roots"), *solver::find_template("general"), 0.001);
+  EXPECT_EQ(e.verdict, solver::Verdict::kUnknown);
+  EXPECT_FALSE(e.vector);
+}
+
+TEST(SolverEquiv, VersionsParse) {
+  std::string error;
+  const core::Profile p = *core::parse_profile("intended");
+  EXPECT_EQ(solver::parse_version("hw-ftz", p, &error)->kind, solver::Version::Kind::kProfile);
+  EXPECT_EQ(solver::parse_version("hoist", p, &error)->kind, solver::Version::Kind::kVariant);
+  EXPECT_EQ(solver::parse_version("variant:far-root", p, &error)->kind, solver::Version::Kind::kVariant);
+  EXPECT_FALSE(solver::parse_version("double", p, &error));  // no symbolic form
+  EXPECT_NE(error.find("double"), std::string::npos);
+  EXPECT_FALSE(solver::parse_version("mutant:L1:nope", p, &error));
+  EXPECT_FALSE(solver::parse_version("mutant:L127:ror:15:<-><=", *core::parse_profile("intended,eps=float"), &error));
+  EXPECT_FALSE(solver::parse_version("variant:intended", p, &error));
+}
+
+TEST(SolverMutant, ConcreteMutantChangesOnlyItsCompare) {
+  // t1 exactly float(0.0008) (0x3A51B717, below the double 0.0008): the
+  // listing skips the quadric (t1 < 0.0008); `t1 < 0.0008F` does not.
+  quadcheck::vectors::Vector v;
+  v.num_quads = 1;
+  v.ray = {{0, 0, core::from_bits(0x398C9B16u)}, {0, 0, 1}};  // found by the test above
+  v.quads = {{1, 0, 0, 0, 1, 0, 0, 1, 0, core::from_bits(0xB5992511u)}};
+  core::Trace tr;
+  core::evaluate(v.input(), {}, &tr);
+  ASSERT_EQ(core::bits(tr.quads[0].t1), 0x3A51B717u);
+  EXPECT_FALSE(solver::versions_differ(version("listing"), version("mutant:L127:ror:15:<-><="), v.input()));
+  EXPECT_TRUE(solver::versions_differ(version("listing"), version("mutant:L127:lit:17:0.0008->0.0008F"), v.input()));
+  EXPECT_FALSE(solver::versions_differ(version("intended"), version("listing"), v.input()));
+}

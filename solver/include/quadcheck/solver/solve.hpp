@@ -19,6 +19,8 @@
 
 namespace quadcheck::solver {
 
+struct Version;
+
 // ---- Templates ---------------------------------------------------------------
 
 // One input word of a template: fixed to a float, or a free variable (slots
@@ -114,5 +116,16 @@ struct Equivalence {
 // change, over all their inputs (if each is the same function, so is the
 // path); then the whole path on the template. A time-out is kUnknown.
 Equivalence equiv(const core::Profile& a, const core::Profile& b, const Template& t, double timeout_s);
+
+// The same for two kernel versions (version.hpp): profiles, float variants,
+// mutants. Local sub-expressions are compared only between versions of the
+// same code (two profiles of the model; variants and mutants under one
+// profile); the model against a variant or mutant goes to the whole path.
+// Each local query gets min(timeout_s, 5) seconds; a distinguishing vector
+// is replayed on floats (solver::run) and must give other words or status.
+Equivalence equiv(const Version& a, const Version& b, const Template& t, double timeout_s);
+
+// Whether a and b give other words (or status) on `in`, on floats.
+bool versions_differ(const Version& a, const Version& b, const core::KernelInput& in);
 
 }  // namespace quadcheck::solver

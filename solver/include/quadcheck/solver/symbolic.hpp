@@ -27,6 +27,8 @@
 
 #include "quadcheck/core/arith.hpp"
 #include "quadcheck/core/kernel.hpp"
+#include "quadcheck/solver/mutant.hpp"
+#include "quadcheck/variants/variants.hpp"
 
 namespace quadcheck::solver {
 
@@ -152,6 +154,40 @@ struct SymOps {
   }
 };
 
+// SymOps with the two hooks a kernel variant needs (variants/ops.hpp's
+// FloatOps): Value, and rsqrt as FloatOps computes it (binary64 sqrt and
+// division, each rounded once, then rounded to binary32, the profile's NaN
+// and subnormal rules applied to the result).
+template <core::Subnormals S, core::NanEncoding N>
+struct SymVariantOps : SymOps<S, N> {
+  using Value = Sym;
+  using ValueOnly = SymVariantOps<S, core::NanEncoding::kHost>;
+  static Sym rsqrt(const Sym& x);
+};
+
+// SymOps<S, N> -> SymVariantOps<S, N> (for with_sym_ops's callers).
+template <typename>
+struct VariantOpsOf;
+template <core::Subnormals S, core::NanEncoding N>
+struct VariantOpsOf<SymOps<S, N>> {
+  using type = SymVariantOps<S, N>;
+};
+
+// t (a float term) compared with the binary64 `c` by `op`, t widened exactly
+// (the symbolic form of solver::compare_double in mutant.hpp).
+z3::expr compare_double(const Sym& t, Cmp op, double c);
+
+template <core::Subnormals S, core::NanEncoding N>
+Sym SymVariantOps<S, N>::rsqrt(const Sym& x) {
+  const z3::sort f64 = ctx().fpa_sort<64>();
+  const z3::expr r = detail::rne();
+  const z3::expr d(ctx(), Z3_mk_fpa_to_fp_float(ctx(), r, x.f, f64));
+  const z3::expr sq(ctx(), Z3_mk_fpa_sqrt(ctx(), r, d));
+  const z3::expr inv(ctx(), Z3_mk_fpa_div(ctx(), r, ctx().fpa_val(1.0), sq));
+  const z3::expr f(ctx(), Z3_mk_fpa_to_fp_float(ctx(), r, inv, fp32()));
+  return SymOps<S, N>::out(f, x, x);
+}
+
 // Calls f.template operator()<SymOps<S, N>>() for the profile's policy.
 template <typename F>
 decltype(auto) with_sym_ops(const core::Profile& p, F&& f) {
@@ -189,5 +225,14 @@ struct SymOutput {
 
 // The whole call under a profile (the listing's two loops and the hit).
 SymOutput evaluate(const SymInput& in, const core::Profile& prof);
+
+// The same call as kernel variant `spec` computes it (variants::candidate and
+// variants::hit on SymVariantOps; `hoist`: C and the half gradient from the
+// call's own origin, as variants::evaluate does), or, with `mutant`, the
+// listing (spec must be variants::Spec{}) with that mutant's compare in place
+// (MutantOps). The trace (quads) is left empty. Double-precision variants
+// have no symbolic form: std::invalid_argument.
+SymOutput evaluate_variant(const SymInput& in, const variants::Spec& spec, const core::Profile& prof,
+                           const EpsMutant* mutant = nullptr);
 
 }  // namespace quadcheck::solver

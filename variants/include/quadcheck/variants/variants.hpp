@@ -171,7 +171,7 @@ inline core::BasicInvSqrtTrace<typename Ops::Value> normalise(const typename Ops
     const V r = Ops::rsqrt(n2);
     return {r, r};
   }
-  if constexpr (std::is_same_v<V, float>) {
+  if constexpr (!std::is_same_v<V, double>) {  // floats, and the solver's float terms
     core::BasicInvSqrtTrace<V> t = core::inv_sqrt_traced<Ops>(n2, prof.read, prof.beyond);
     if (s.normalise == Normalise::kNewton2) t.result = core::newton_step<Ops>(core::half_of<Ops>(n2), t.result);
     return t;
