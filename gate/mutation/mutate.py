@@ -21,11 +21,22 @@ ror and lit operators on loop conditions, starts and buffer indices); fused
 multiply-adds (fma); reassociated sums and products (assoc); changed initial
 values (the lit operator on initialisers).
 
+A survivor is then resolved with the solver where the mutant has a solver
+form (`quadcheck equiv listing mutant:ID`, solver/mutant.hpp; under
+csim-lp64 and intended, the two builds' profiles): proved equivalent (the
+verdict, solver and seconds recorded in WORK/resolved.txt, and it counts as
+equivalent), or a distinguishing vector (WORK/new-vectors/<ID>.jsonl, replayed
+by equiv: a new gate vector; the mutant stays a survivor, a hole of the set),
+or unresolved (no solver form, or unknown). A listed equivalent mutant with a
+solver form is proved too; a listed one that the solver separates is WRONG.
+
 usage: mutate.py --quadcheck EXE --source-dir DIR --work DIR [--cxx g++]
-                 [--equivalent FILE] [--limit N] [--list]
-Exit status 0 when every mutant is killed or listed as equivalent (and every
-entry of the list is a mutant that survives), 1 otherwise, 2 on bad usage or
-a missing tool.
+                 [--equivalent FILE] [--limit N] [--list] [--no-solver]
+       mutate.py --quadcheck EXE --source-dir DIR --work DIR --resolve ID[,ID...]
+Exit status 0 when every mutant is killed or equivalent (listed or proved;
+and every entry of the list is a mutant that survives), 1 otherwise, 2 on bad
+usage or a missing tool. With --resolve: only the solver step on those ids
+(nothing is built); 0 when each is proved equivalent, 1 otherwise.
 """
 import argparse
 import os
@@ -177,6 +188,35 @@ def run(cmd, timeout=120, **kw):
     return subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=timeout, **kw)
 
 
+# The profiles of the two builds (lp64 against csim-lp64, int32 against intended).
+RESOLVE_PROFILES = ("csim-lp64", "intended")
+
+
+def resolve(quadcheck, mid, work, timeout=60):
+    """The solver's verdict on a mutant: ("equivalent" | "different" | "unresolved", detail)."""
+    vec_dir = os.path.join(work, "new-vectors")
+    details = []
+    for profile in RESOLVE_PROFILES:
+        safe = re.sub(r"[^A-Za-z0-9_.-]", "_", mid)
+        out = os.path.join(vec_dir, "%s.%s.jsonl" % (safe, profile))
+        os.makedirs(vec_dir, exist_ok=True)
+        try:
+            r = run([quadcheck, "equiv", "listing", "mutant:" + mid, "--profile", profile, "--template", "sphere",
+                     "--timeout", str(timeout), "--out", out], timeout=4 * timeout + 60)
+        except subprocess.TimeoutExpired:
+            return "unresolved", "quadcheck equiv did not return"
+        last = (r.stdout.decode().strip().split("\n") or [""])[-1]
+        if r.returncode == 1 and "wrote" in last:
+            lines = r.stdout.decode().strip().split("\n")
+            return "different", "%s; new gate vector %s (%s)" % (lines[-2].strip() if len(lines) > 1 else "", out,
+                                                                 profile)
+        if r.returncode != 0:
+            why = last if r.returncode == 3 else (r.stderr.decode().strip() or last)
+            return "unresolved", "%s: %s" % (profile, why[:200])
+        details.append("%s: %s" % (profile, last.split(": ", 1)[-1]))
+    return "equivalent", "proved by quadcheck equiv: " + "; ".join(details)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--quadcheck", required=True)
@@ -188,7 +228,20 @@ def main():
     ap.add_argument("--limit", type=int, default=0)
     ap.add_argument("--ids", default="", help="comma-separated mutant ids: run only these")
     ap.add_argument("--list", action="store_true", help="list the mutants and stop")
+    ap.add_argument("--no-solver", action="store_true", help="do not resolve survivors with quadcheck equiv")
+    ap.add_argument("--resolve", default="", help="comma-separated mutant ids: only the solver step on these")
     a = ap.parse_args()
+    if a.resolve:
+        if not os.path.exists(a.quadcheck):
+            print("mutate.py: missing %s" % a.quadcheck, file=sys.stderr)
+            return 2
+        os.makedirs(a.work, exist_ok=True)
+        ok = True
+        for mid in [x for x in a.resolve.split(",") if x]:
+            kind, detail = resolve(a.quadcheck, mid, os.path.abspath(a.work))
+            print("%-10s %s | %s" % (kind, mid, detail))
+            ok = ok and kind == "equivalent"
+        return 0 if ok else 1
     src = a.source_dir
     listing = os.path.join(src, "hw", "kernel", "dma_master_test.cpp")
     wrapper = os.path.join(src, "hw", "kernel", "listing_int32.cpp")
@@ -294,13 +347,27 @@ def main():
     t0 = time.time()
     counts = {"killed": 0, "survived": 0, "equivalent": 0, "stillborn": 0}
     survivors = []
-    wrong = []  # listed as equivalent, yet killed: the argument was wrong
+    wrong = []  # listed as equivalent, yet killed (or separated by the solver): the argument was wrong
+    resolved = []  # the solver's verdicts on survivors
     for m in ms:
         mtext = apply(text, m)
         v = verdict(mtext, "lp64")
         if v == "survived":
             v = verdict(mtext, "int32")
         kind = v.split(" ")[0]
+        note = ""
+        if kind == "survived" and not a.no_solver:
+            how, detail = resolve(a.quadcheck, m["id"], work)
+            resolved.append("%s %s %s" % (how, m["id"], detail))
+            if how == "equivalent":
+                note = "  [" + detail + "]"
+                if m["id"] not in equivalent:
+                    kind = "equivalent"
+            elif how == "different":
+                note = "  [" + detail + "]"
+                if m["id"] in equivalent:
+                    wrong.append(m["id"])
+                    equivalent.pop(m["id"])
         if kind == "survived" and m["id"] in equivalent:
             kind = "equivalent"
         counts[kind] += 1
@@ -308,9 +375,13 @@ def main():
             survivors.append(m)
         if kind == "killed" and m["id"] in equivalent:
             wrong.append(m["id"])
-        print("%-10s %s | %s%s" % (kind, m["id"], m["new"].strip()[:100],
-                                    ("  [" + equivalent[m["id"]] + "]") if kind == "equivalent" else ""))
+        print("%-10s %s | %s%s%s" % (kind, m["id"], m["new"].strip()[:100],
+                                      ("  [" + equivalent[m["id"]] + "]") if m["id"] in equivalent and
+                                      kind == "equivalent" else "", note))
         sys.stdout.flush()
+    if resolved:
+        with open(os.path.join(work, "resolved.txt"), "w") as f:
+            f.write("\n".join(resolved) + "\n")
     stale = [k for k in equivalent if k not in all_ids]
     total = counts["killed"] + counts["survived"] + counts["equivalent"]
     score = 100.0 * counts["killed"] / max(1, counts["killed"] + counts["survived"])

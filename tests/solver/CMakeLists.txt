@@ -24,3 +24,15 @@ add_test(NAME solver_equiv_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/equiv_cli.sh $<TARGET_FILE:quadcheck> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/equiv-cli)
 set_tests_properties(solver_equiv_cli PROPERTIES LABELS unit TIMEOUT 120)
+
+# The mutation run's solver step (mutate.py --resolve): an equivalent mutant
+# proved (label unit, seconds); a killed one separated by a new gate vector
+# (label nightly, about 20 s).
+add_test(NAME solver_mutation_resolve
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mutation_resolve.sh $<TARGET_FILE:quadcheck> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/mutation-resolve)
+set_tests_properties(solver_mutation_resolve PROPERTIES LABELS unit TIMEOUT 120)
+add_test(NAME solver_mutation_resolve_different
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mutation_resolve.sh $<TARGET_FILE:quadcheck> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/mutation-resolve-different different)
+set_tests_properties(solver_mutation_resolve_different PROPERTIES LABELS "nightly;solver" TIMEOUT 600)
