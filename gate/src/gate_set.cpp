@@ -18,6 +18,8 @@
 #include "quadcheck/core/kernel.hpp"
 #include "quadcheck/gate/candidates.hpp"
 #include "quadcheck/gate/order.hpp"
+#include "quadcheck/solver/goal.hpp"
+#include "solver_vectors.hpp"
 #include "quadcheck/vectors/generate.hpp"
 #include "quadcheck/vectors/io.hpp"
 #include "quadcheck/vectors/random.hpp"
@@ -715,7 +717,60 @@ void section_order(Builder& b) {
   }
 }
 
+// ---- The solver's vectors -------------------------------------------------------
+
+// gate/solver-vectors/*.jsonl: vectors `quadcheck solve` found for a goal on a
+// template (the provenance header names goal, template, solver, seconds). Each
+// is replayed and kept when it still meets its goal.
+void section_solver(Builder& b) {
+  for (const SolverVector& sv : solver_vectors()) b.add("solver", sv.detail, sv.vector, solver::meets(sv.goal, sv.vector));
+}
+
 }  // namespace
+
+std::vector<SolverVector> solver_vectors() {
+  std::vector<SolverVector> out;
+  for (const detail::SolverFile& f : detail::solver_files()) {
+    const std::string file = "gate/solver-vectors/" + std::string(f.name);
+    qv::VectorReader r(qv::InputBuffer{f.text, file});
+    auto bad = [&](const std::string& what) { return std::runtime_error(file + ":1: " + what); };
+    if (!r.provenance()) throw bad("no provenance header");
+    const nlohmann::json p = nlohmann::json::parse(r.provenance()->params, nullptr, false);
+    if (!p.is_object()) throw bad("params is not a JSON object");
+    for (const char* k : {"goal", "template", "solver", "seconds", "profile"})
+      if (!p.contains(k)) throw bad(std::string("params lack \"") + k + "\"");
+    SolverVector sv;
+    sv.params = r.provenance()->params;
+    const auto goal = solver::find_goal(p["goal"].get<std::string>());
+    if (!goal) throw bad("unknown goal " + p["goal"].dump());
+    sv.goal.goal = *goal;
+    auto profile = [&](const char* k) {
+      const auto pr = core::parse_profile(p[k].get<std::string>());
+      if (!pr) throw bad(std::string("bad profile in \"") + k + "\"");
+      return *pr;
+    };
+    auto word = [&](const char* k, std::uint32_t dflt) {
+      if (!p.contains(k)) return dflt;
+      const auto u = qv::parse_bits(p[k].get<std::string>());
+      if (!u) throw bad(std::string("bad word in \"") + k + "\"");
+      return *u;
+    };
+    sv.goal.profile = profile("profile");
+    if (p.contains("other")) sv.goal.other = profile("other");
+    sv.goal.value = word("value", sv.goal.value);
+    sv.goal.threshold = word("threshold", sv.goal.threshold);
+    std::string stem(f.name);
+    stem = stem.substr(0, stem.size() - std::string_view(".jsonl").size());
+    std::size_t n = 0;
+    qv::Vector v;
+    while (r.next(v)) {
+      sv.detail = n++ == 0 ? stem : stem + "_" + std::to_string(n - 1);
+      sv.vector = v;
+      out.push_back(sv);
+    }
+  }
+  return out;
+}
 
 GateSet make_gate_set(std::uint64_t seed) {
   Builder b(seed);
@@ -732,6 +787,7 @@ GateSet make_gate_set(std::uint64_t seed) {
   section_order(b);
   section_order_overflow(b);
   section_separation(b, 3);
+  section_solver(b);
   if (b.set().vectors.size() > kGateSetMax) throw std::logic_error("gate set: more than 20000 vectors");
   return std::move(b.set());
 }

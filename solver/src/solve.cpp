@@ -29,6 +29,8 @@ const std::vector<Template>& templates() {
        {V("px"), F(0.5F), F(0), F(1), F(0), F(0), F(1), F(0), F(0), F(0), F(1), F(0), F(0), F(0), F(0), V("j")}},
       {"plane-pair", "z^2+2iz+j (two planes z = -i +- sqrt(i^2-j)); ray (0,0,0) along +z; free i, j",
        {F(0), F(0), F(0), F(0), F(0), F(1), F(0), F(0), F(0), F(0), F(0), F(0), F(0), F(1), V("i"), V("j")}},
+      {"axis", "hz^2+2iz+j (plane-pair with A = h free); ray (0,0,0) along +z; free h, i, j",
+       {F(0), F(0), F(0), F(0), F(0), F(1), F(0), F(0), F(0), F(0), F(0), F(0), F(0), V("h"), V("i"), V("j")}},
       {"general", "every word free: ray px py pz dx dy dz and a..j (slow: see docs/solver.md)",
        {V("px"), V("py"), V("pz"), V("dx"), V("dy"), V("dz"), V("a"), V("b"), V("c"), V("d"), V("e"), V("f"),
         V("g"), V("h"), V("i"), V("j")}},
@@ -47,25 +49,6 @@ std::vector<std::string> free_vars(const Template& t) {
   for (const auto& s : t.slots)
     if (!s.fixed && std::find(out.begin(), out.end(), s.var) == out.end()) out.push_back(s.var);
   return out;
-}
-
-const std::vector<GoalInfo>& goals() {
-  static const std::vector<GoalInfo> k{
-      {Goal::kT0At, "t0-at", "t0 of the quadric computed and exactly --value (default float(0.0008))"},
-      {Goal::kT1At, "t1-at", "t1 of the quadric computed and exactly --value (default float(0.0008))"},
-      {Goal::kDiscZero, "disc-zero", "A != 0 and disc = 0 (one root)"},
-      {Goal::kTinyAHit, "tiny-a-hit", "0 < |A| < --threshold (default 2^-103), and a hit"},
-      {Goal::kTUnderInitial, "t-under-initial", "a hit at t = 1000000.0625, the float just under the initial t"},
-      {Goal::kTAtInitial, "t-at-initial", "the candidate t is exactly the initial t 1000000.125: not taken (miss)"},
-      {Goal::kProfileDiff, "profile-diff", "the 8 words differ between --profile and --other"},
-  };
-  return k;
-}
-
-std::optional<Goal> find_goal(std::string_view name) {
-  for (const auto& g : goals())
-    if (g.name == name) return g.goal;
-  return std::nullopt;
 }
 
 std::string solver_name() {
@@ -196,41 +179,31 @@ Answer check(const z3::expr& query, const std::map<std::string, z3::expr>& vars,
 
 }  // namespace
 
-bool meets(const GoalSpec& g, const vectors::Vector& v) {
-  core::Trace tr;
-  const core::Output o = core::evaluate(v.input(), g.profile, &tr);
-  const core::QuadTrace& q = tr.quads[0];
-  const bool computed = q.branch != core::Branch::kAZero && q.branch != core::Branch::kDiscNegative;
-  switch (g.goal) {
-    case Goal::kT0At: return computed && core::bits(q.t0) == g.value;
-    case Goal::kT1At: return computed && core::bits(q.t1) == g.value;
-    case Goal::kDiscZero: return q.branch != core::Branch::kAZero && q.disc == 0.0F;
-    case Goal::kTinyAHit:
-      return o.hit() && q.A != 0.0F && std::fabs(q.A) < core::from_bits(g.threshold);
-    case Goal::kTUnderInitial: return o.hit() && core::same_bits(o.words[0], kJustUnderInitial);
-    case Goal::kTAtInitial: return !o.hit() && core::same_bits(q.t_final, core::kInitialTFinal);
-    case Goal::kProfileDiff: {
-      const core::Output p = core::evaluate(v.input(), g.other);
-      for (std::size_t k = 0; k < o.words.size(); ++k)
-        if (!core::same_bits(o.words[k], p.words[k])) return true;
-      return false;
-    }
-  }
-  return false;
-}
-
 Found solve(const GoalSpec& g, const Template& t, double timeout_s) {
   z3::context c;
   Scope scope(c);
   const auto t0 = Clock::now();
   const Built b = build(t);
+  std::string id;
+  for (const auto& gi : goals())
+    if (gi.goal == g.goal) id = std::string(gi.name) + "-" + std::string(t.name);
+  if (g.goal == Goal::kProfileDiff) {
+    // First the scan alone (smaller: no hit path): the profiles take
+    // different quadrics or t. A vector found is kept if its words differ;
+    // otherwise (or unsat: the difference is in the hit) the 8 words decide.
+    const SymOutput oa = evaluate(b.in, g.profile), ob = evaluate(b.in, g.other);
+    const z3::expr scan = oa.hit != ob.hit || (oa.hit && word(oa.t_final) != word(ob.t_final));
+    const Answer a = check(b.finite && scan, b.vars, timeout_s);
+    if (a.verdict == Verdict::kSat) {
+      vectors::Vector v = vector_of(t, a.values, id);
+      if (meets(g, v)) return Found{a.verdict, since(t0), "the scan differs", std::move(v)};
+    }
+    timeout_s = std::max(1.0, timeout_s - since(t0));
+  }
   const z3::expr q = b.finite && goal_term(g, b);
   const Answer a = check(q, b.vars, timeout_s);
   Found f{a.verdict, since(t0), a.reason, std::nullopt};
   if (a.verdict == Verdict::kSat) {
-    std::string id;
-    for (const auto& gi : goals())
-      if (gi.goal == g.goal) id = std::string(gi.name) + "-" + std::string(t.name);
     vectors::Vector v = vector_of(t, a.values, id);
     if (!meets(g, v)) throw std::logic_error("solver: the vector found does not meet the goal on the model");
     f.vector = std::move(v);

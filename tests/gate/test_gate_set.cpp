@@ -3,6 +3,7 @@
 // output word changed by something, the boundaries present, reproducible.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <map>
 #include <set>
 #include <string>
@@ -247,4 +248,50 @@ TEST(GateSet, EvaluateReplacingReplacesTheNamedValue) {
   const qg::OrderVariant a{"A_fused", qg::OrderSite::kA, 0, 0, 0};
   EXPECT_THROW(qg::evaluate_replacing(two, a), std::logic_error);
   EXPECT_TRUE(qg::order_variants(two).empty());
+}
+
+// The solver's vectors (gate/solver-vectors/, found by `quadcheck solve`,
+// docs/solver.md): every one is in the set under gate/solver/<name>, bit for
+// bit, still meets the goal it was found for on replay, and names its goal,
+// template, solver and seconds; the goals the issue names are all there.
+TEST(GateSet, SolverVectorsAreInTheSetAndMeetTheirGoals) {
+  const std::vector<qg::SolverVector> sv = qg::solver_vectors();
+  std::map<std::string, const qv::Vector*> by_id;
+  for (const qv::Vector& v : the_set().vectors) by_id[v.id] = &v;
+  std::set<std::string> goals;
+  for (const qg::SolverVector& s : sv) {
+    const std::string id = "gate/solver/" + s.detail;
+    ASSERT_TRUE(by_id.count(id)) << id << " is not in the gate set (its goal no longer met?)";
+    const qv::Vector& v = *by_id[id];
+    ASSERT_EQ(v.quads.size(), s.vector.quads.size());
+    for (std::size_t k = 0; k < v.quads[0].size(); ++k) EXPECT_EQ(bits(v.quads[0][k]), bits(s.vector.quads[0][k])) << id;
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_EQ(bits(v.ray.origin[k]), bits(s.vector.ray.origin[k])) << id;
+      EXPECT_EQ(bits(v.ray.direction[k]), bits(s.vector.ray.direction[k])) << id;
+    }
+    EXPECT_TRUE(quadcheck::solver::meets(s.goal, v)) << id;
+    for (const char* k : {"\"goal\":", "\"template\":", "\"solver\":\"z3 ", "\"seconds\":"})
+      EXPECT_NE(s.params.find(k), std::string::npos) << id << " lacks " << k;
+    for (const auto& g : quadcheck::solver::goals())
+      if (g.goal == s.goal.goal) goals.insert(std::string(g.name));
+  }
+  EXPECT_EQ(the_set().per_purpose.at("solver"), sv.size());
+  for (const char* g : {"t0-at", "t1-at", "disc-zero", "tiny-a-hit", "t-under-initial", "t-at-initial", "profile-diff"})
+    EXPECT_TRUE(goals.count(g)) << "no solver vector for goal " << g;
+  // Which goals the rest of the set already met (printed: docs/solver.md,
+  // "Gate-set holes closed"): a goal none of the other vectors meets is a
+  // hole the solver's vectors close.
+  for (const qg::SolverVector& s : sv) {
+    std::size_t others = 0;
+    for (const qv::Vector& v : the_set().vectors)
+      if (qg::purpose_of(v.id) != "solver" && v.num_quads >= 1 && !v.quads.empty() &&
+          quadcheck::solver::meets(s.goal, v))
+        ++others;
+    std::printf("solver vector %s: %zu other gate vectors meet its goal\n", s.detail.c_str(), others);
+  }
+  // The goal checks are not vacuous: the t1-at vectors' t1 is float(0.0008).
+  for (const qg::SolverVector& s : sv)
+    if (s.goal.goal == quadcheck::solver::Goal::kT1At && s.goal.value == 0x3A51B717u) {
+      EXPECT_EQ(bits(trace_of(s.vector).quads[0].t1), 0x3A51B717u) << s.detail;
+    }
 }

@@ -9,6 +9,7 @@
 //   word_ray, word_coef, word_out              every input word observably used
 //   order                                      a fused or reassociated value changes an output word (order.hpp)
 //   hard                                       hard cases of the existing families
+//   solver                                     found by `quadcheck solve` (gate/solver-vectors/)
 // Every vector is replayed through the model before it is kept: a vector
 // that does not discriminate what its purpose claims is dropped (counted).
 #pragma once
@@ -20,6 +21,7 @@
 #include <string_view>
 #include <vector>
 
+#include "quadcheck/solver/goal.hpp"
 #include "quadcheck/vectors/vector.hpp"
 
 namespace quadcheck::gate {
@@ -39,6 +41,18 @@ struct GateSet {
 };
 
 GateSet make_gate_set(std::uint64_t seed);
+
+// The solver's vectors the set carries (gate/solver-vectors/*.jsonl, compiled
+// in): id gate/solver/<detail>, the goal they were found for (from the
+// file's provenance header) and that header's params (goal, template,
+// solver, seconds, ...). Throws on a malformed file (naming it).
+struct SolverVector {
+  std::string detail;
+  solver::GoalSpec goal;
+  std::string params;
+  vectors::Vector vector;
+};
+std::vector<SolverVector> solver_vectors();
 // Parameters for the provenance header (seed, purposes and counts).
 std::string gate_set_params_json(const GateSet& set, std::uint64_t seed);
 
