@@ -400,7 +400,24 @@ Equivalence equiv(const Version& a, const Version& b, const Template& t, double 
       e.steps.push_back("path: that vector gives the same words on replay; the 8 words decide");
     }
   }
-  const z3::expr q = bt.finite && words_differ(run_symbolic(a, bt.in), run_symbolic(b, bt.in));
+  const SymOutput oa = run_symbolic(a, bt.in), ob = run_symbolic(b, bt.in);
+  if (!(a.on_variants_path() && b.on_variants_path() && a.spec.normalise == b.spec.normalise)) {
+    // The scan alone first (smaller: no hit path): another quadric or t. A
+    // vector found there is the answer if its words differ on replay.
+    const z3::expr scan = oa.hit != ob.hit || (oa.hit && word(oa.t_final) != word(ob.t_final));
+    const Answer ans = check(bt.finite && scan, bt.vars, timeout_s);
+    e.steps.push_back("path " + step_line(std::string("the scan (hit, t) on template ") + std::string(t.name), ans));
+    if (ans.verdict == Verdict::kSat) {
+      vectors::Vector v = vector_of(t, ans.values, "equiv-" + std::string(t.name));
+      if (versions_differ(a, b, v.input())) {
+        e.verdict = Verdict::kSat;
+        e.vector = std::move(v);
+        e.seconds = since(t0);
+        return e;
+      }
+    }
+  }
+  const z3::expr q = bt.finite && words_differ(oa, ob);
   const Answer ans = check(q, bt.vars, timeout_s);
   e.steps.push_back("path " + step_line(std::string("the 8 words on template ") + std::string(t.name), ans));
   e.verdict = ans.verdict;

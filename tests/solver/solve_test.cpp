@@ -88,7 +88,9 @@ TEST(SolverEquiv, MutantThatDiffersGivesAReplayedVector) {
   // `t1 < 0.0008F`: killed by eps_t1; the solver finds t1 = float(0.0008) itself.
   const solver::Version a = version("listing", "csim-lp64");
   const solver::Version b = version("mutant:L127:lit:17:0.0008->0.0008F", "csim-lp64");
-  const solver::Equivalence e = solver::equiv(a, b, *solver::find_template("sphere"), kTimeout);
+  // 6-25 s on 2 shared cores; a generous limit so that a loaded machine is
+  // not taken for a failure (the query ends as soon as it is solved).
+  const solver::Equivalence e = solver::equiv(a, b, *solver::find_template("sphere"), 240);
   ASSERT_EQ(e.verdict, solver::Verdict::kSat);
   ASSERT_TRUE(e.vector);
   const core::KernelInput in = e.vector->input();
