@@ -35,7 +35,9 @@ TEST(SolverSolve, HitJustUnderTheInitialT) {
 TEST(SolverEquiv, EpsilonDoubleAgainstFloatIsSeparatedByAVector) {
   const auto a = *core::parse_profile("intended");
   const auto b = *core::parse_profile("intended,eps=float");
-  const solver::Equivalence e = solver::equiv(a, b, *solver::find_template("sphere"), kTimeout);
+  // plane-pair: 5-7 s (the scan stage); on sphere 15-60 s, and unknown at
+  // 300 s per query when the machine is loaded.
+  const solver::Equivalence e = solver::equiv(a, b, *solver::find_template("plane-pair"), kTimeout);
   ASSERT_EQ(e.verdict, solver::Verdict::kSat);
   EXPECT_EQ(e.stage, "path");
   ASSERT_TRUE(e.vector);
