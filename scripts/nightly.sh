@@ -68,6 +68,8 @@ parser_execs=${QUADCHECK_NIGHTLY_PARSER_EXECS:-10000000}
 parser_max_seconds=${QUADCHECK_NIGHTLY_PARSER_MAX_SECONDS:-$((4 * parser_seconds))}
 fork=${QUADCHECK_NIGHTLY_FORK:-$(nproc)}
 parser_procs=${QUADCHECK_NIGHTLY_PARSER_PROCS:-$(nproc)}
+case "$fork" in ''|*[!0-9]*) die "QUADCHECK_NIGHTLY_FORK must be a number >= 0, got '$fork'" ;; esac
+case "$parser_procs" in ''|*[!0-9]*|0) die "QUADCHECK_NIGHTLY_PARSER_PROCS must be a number >= 1, got '$parser_procs'" ;; esac
 build=${QUADCHECK_NIGHTLY_BUILD:-build/fuzz}
 regressions=${QUADCHECK_NIGHTLY_REGRESSIONS:-fuzz/regressions}
 all_targets=(${QUADCHECK_NIGHTLY_TARGETS:-vector_reader kernel_diff oracle_judge profile_spec})
@@ -316,7 +318,8 @@ for t in "${targets[@]}"; do
   n_new=$(echo "$findings" | jq '[.[] | select(.new)] | length')
   new_findings=$((new_findings + n_new))
   # Coverage and features: the highest of the status lines "#N ... cov: C ft: F"
-  # (one process) or "#N: cov: C ft: F" (fork mode), over rounds and processes.
+  # (one process) or "#N: cov: C ft: F" (fork mode), over rounds and processes
+  # (with several processes: one process's count, not their union).
   status=$(grep -E '^#[0-9]+.*cov: [0-9]+ ft: [0-9]+' "$log" || true)
   cov=$(echo "$status" | sed -nE 's/.*cov: ([0-9]+).*/\1/p' | sort -n | tail -n1)
   ft=$(echo "$status" | sed -nE 's/.*ft: ([0-9]+).*/\1/p' | sort -n | tail -n1)

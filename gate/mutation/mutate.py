@@ -213,6 +213,10 @@ def resolve(quadcheck, mid, work, timeout=60):
         if r.returncode != 0:
             why = last if r.returncode == 3 else (r.stderr.decode().strip() or last)
             return "unresolved", "%s: %s" % (profile, why[:200])
+        # Only the local stage proves equivalence on every input; a path proof
+        # holds on the template's inputs alone, so the mutant stays unresolved.
+        if "equivalent (local" not in last:
+            return "unresolved", "%s: %s (on the sphere template only)" % (profile, last.split(": ", 1)[-1][:200])
         details.append("%s: %s" % (profile, last.split(": ", 1)[-1]))
     return "equivalent", "proved by quadcheck equiv: " + "; ".join(details)
 

@@ -27,6 +27,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "quadcheck/core/kernel.hpp"
 
@@ -88,10 +89,12 @@ inline Iv iv_sqr(const Iv& a) {
   if (iv_contains_zero(a)) return {0.0, next_up(dmax(l, h))};
   return {next_down(dmin(l, h)), next_up(dmax(l, h))};
 }
-// b must not contain zero. 0 / b is exactly 0 (an exactly zero gradient
+// A divisor interval that contains zero gives the whole line (the four
+// quotients would not enclose a/b: a sign-certain B can still have an
+// interval that touches 0). 0 / b is exactly 0 (an exactly zero gradient
 // component keeps its +0 word).
 inline Iv iv_div(const Iv& a, const Iv& b) {
-  if (!iv_finite(a) || !iv_finite(b)) return kIvWhole;
+  if (!iv_finite(a) || !iv_finite(b) || iv_contains_zero(b)) return kIvWhole;
   if (iv_is_zero(a)) return {0.0, 0.0};
   const double p1 = a.lo / b.lo, p2 = a.lo / b.hi, p3 = a.hi / b.lo, p4 = a.hi / b.hi;
   return {next_down(dmin(dmin(p1, p2), dmin(p3, p4))), next_up(dmax(dmax(p1, p2), dmax(p3, p4)))};
@@ -478,7 +481,8 @@ struct HitEnclosure {
 // a point when TwoSum finds no error.
 inline HitEnclosure enclose_hit(const float* q, const core::Ray& ray, const Iv& t) {
   HitEnclosure h;
-  const bool float_point = t.lo == t.hi && static_cast<double>(static_cast<float>(t.lo)) == t.lo;
+  const bool float_point = t.lo == t.hi && std::fabs(t.lo) <= std::numeric_limits<float>::max() &&
+                           static_cast<double>(static_cast<float>(t.lo)) == t.lo;
   for (std::size_t k = 0; k < 3; ++k) {
     if (float_point) {
       const double a = ray.origin[k], b = t.lo * ray.direction[k], sum = a + b, bv = sum - a;

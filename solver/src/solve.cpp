@@ -347,6 +347,10 @@ z3::expr candidates_differ(const Version& a, const Version& b, const SymInput& i
 }  // namespace
 
 Equivalence equiv(const Version& a, const Version& b, const Template& t, double timeout_s) {
+  // Variants and mutants are compared under one arithmetic (their terms are
+  // built with a's operations).
+  if (a.on_variants_path() && b.on_variants_path() && !(a.profile == b.profile))
+    throw std::invalid_argument("equiv: two variants or mutants must run under the same profile");
   z3::context c;
   Scope scope(c);
   const auto t0 = Clock::now();

@@ -253,7 +253,7 @@ TEST(GateSet, EvaluateReplacingReplacesTheNamedValue) {
 // The solver's vectors (gate/solver-vectors/, found by `quadcheck solve`,
 // docs/solver.md): every one is in the set under gate/solver/<name>, bit for
 // bit, still meets the goal it was found for on replay, and names its goal,
-// template, solver and seconds; the goals the issue names are all there.
+// template, solver and seconds; every goal of docs/solver.md's boundary list is there.
 TEST(GateSet, SolverVectorsAreInTheSetAndMeetTheirGoals) {
   const std::vector<qg::SolverVector> sv = qg::solver_vectors();
   std::map<std::string, const qv::Vector*> by_id;

@@ -294,8 +294,10 @@ TEST(Agreement, FilterMatchesExactOnAMillionVectors) {
 // roots' eps tests or the words open. Every decision and word of both
 // references, and the judge's class, must equal force_exact's; the tier must
 // decide most of them (the exact fallback is what is left). Boundary
-// vectors the tier must NOT decide ride along: the exactly tangent ray
-// (disc == 0 exactly, a double root) and a root exactly at eps.
+// vectors ride along: the exactly tangent ray (disc == 0 exactly, a double
+// root: the tier's exact expansions must decide it, never GMP), and planes
+// (A == 0) crossed at a grazing angle, B a few 2^-66 of M_B or exactly 0, so
+// that the linear root -C/B comes from B's tier enclosure.
 TEST(Agreement, Binary128TierMatchesExactOnGrazingRays) {
   Rng r{0x5EEDu};
   Options fast, exact;
@@ -307,7 +309,7 @@ TEST(Agreement, Binary128TierMatchesExactOnGrazingRays) {
     vectors::Vector v;
     const auto c = point(r, 5);
     const float rad = r.range(0.5, 3);
-    const int kind = r.below(4);
+    const int kind = r.below(5);
     Coeffs q = shape(r, c, {1, 1, 1}, rad * rad, false);  // sphere
     if (kind == 1) q = shape(r, c, {r.range(0.5, 2), r.range(0.5, 2), r.range(0.5, 2)}, rad, true);  // ellipsoid
     if (kind == 2)
@@ -329,6 +331,17 @@ TEST(Agreement, Binary128TierMatchesExactOnGrazingRays) {
       v.ray.origin = {-r.range(2, 20), 1.0F, 0.0F};
       v.ray.direction = {1, 0, 0};
       ++tangent;
+    }
+    if (kind == 4) {
+      // A plane 2d x + 2g y + 2i z + j = 0 with d = 1 + 2^-23, g = -1,
+      // i = 2^-23, and a direction with dx = 1 - 2^-23, dy = 1,
+      // dz = 2^-23 (1 + m 2^-20): B = 2 (d dx + g dy + i dz) = m 2^-65, m in -8..8.
+      const float e23 = std::ldexp(1.0F, -23);
+      q = vectors::Coeffs{0, 0, 0, 1 + e23, 0, 0, -1, 0, e23, static_cast<float>(r.range(-4, 4))};
+      v.quads[0] = q;
+      const int m = static_cast<int>(r.below(17)) - 8;
+      v.ray.direction = {1 - e23, 1, e23 * (1 + static_cast<float>(m) * std::ldexp(1.0F, -20))};
+      v.ray.origin = {static_cast<float>(r.range(-2, 2)), static_cast<float>(r.range(-2, 2)), 0.0F};
     }
     v.num_quads = static_cast<std::int32_t>(v.quads.size());
     ++vectors_made;
