@@ -4,8 +4,9 @@
 # listed in equivalent.txt is proved equivalent, with the solver and seconds
 # recorded; one without a solver form stays unresolved (exit 1). With
 # `different` (nightly): a mutant the gate kills is separated by a vector,
-# written as a new gate vector, whose replay through the model gives the
-# listing's words (the mutant's differ: equiv replayed it before writing).
+# written as a new gate vector: its header records the replay that found the
+# words different, and on it eps=double and eps=float give other words (the
+# mutant changes one epsilon compare to the float one).
 set -u
 qc=$1 src=$2 dir=$3 what=${4:-}
 rm -rf "$dir" && mkdir -p "$dir" || exit 1
@@ -23,7 +24,14 @@ if [ "$what" = different ]; then
   v=$(ls "$dir"/new-vectors/*.jsonl | head -1)
   [ -s "$v" ] || fail "no new gate vector written"
   grep -q '"solver":"z3' "$v" || fail "no solver in the vector's provenance"
+  grep -q '"replayed":"words differ"' "$v" || fail "the vector's header does not record a replay that differs"
+  # The mutant turns one epsilon compare into the float one: the vector sits
+  # on that boundary, so eps=double and eps=float give other words on it.
   "$qc" eval --in "$v" --out "$dir/r.jsonl" --profile csim-lp64 > /dev/null || fail "eval of the new vector"
+  "$qc" eval --in "$v" --out "$dir/rf.jsonl" --profile csim-lp64,eps=float > /dev/null || fail "eval (eps=float)"
+  w() { grep -o '"words":\[[^]]*\]' "$1"; }
+  [ -n "$(w "$dir/r.jsonl")" ] || fail "no words in the result"
+  [ "$(w "$dir/r.jsonl")" != "$(w "$dir/rf.jsonl")" ] || fail "the vector is not on an epsilon boundary: $(w "$dir/r.jsonl")"
   echo "mutation_resolve: ok (different)"
   exit 0
 fi
