@@ -599,6 +599,22 @@ void min_max(const T* a, std::uint32_t i0, std::uint32_t n, T& lo, T& hi) {
   }
 }
 
+// Output yb (order key k) of input u offered to cell (c, o)'s extremes: the
+// lowest and the highest key, a tie going to the smaller input.
+void offer_extremes(VariantAcc& a, int c, int o, std::uint32_t k, std::uint32_t yb, std::uint32_t u) {
+  Cell& cell = a.cells[c][o];
+  if (k < a.min_key[c][o] || (k == a.min_key[c][o] && u < cell.min_output_input)) {
+    a.min_key[c][o] = k;
+    cell.min_output = yb;
+    cell.min_output_input = u;
+  }
+  if (k > a.max_key[c][o] || (k == a.max_key[c][o] && u < cell.max_output_input)) {
+    a.max_key[c][o] = k;
+    cell.max_output = yb;
+    cell.max_output_input = u;
+  }
+}
+
 struct Worker {
   bool odd_by_negation = true;
   bool simd = true;  // the Highway kernels (above) for the row passes; false: the scalar loops
@@ -668,17 +684,7 @@ struct Worker {
     ++cell.count;
     if (u < cell.first_input) cell.first_input = u;
     if (u > cell.last_input) cell.last_input = u;
-    const std::uint32_t k = out_key(yb, is_nan);
-    if (k < a.min_key[c][o] || (k == a.min_key[c][o] && u < cell.min_output_input)) {
-      a.min_key[c][o] = k;
-      cell.min_output = yb;
-      cell.min_output_input = u;
-    }
-    if (k > a.max_key[c][o] || (k == a.max_key[c][o] && u < cell.max_output_input)) {
-      a.max_key[c][o] = k;
-      cell.max_output = yb;
-      cell.max_output_input = u;
-    }
+    offer_extremes(a, c, o, out_key(yb, is_nan), yb, u);
     if (is_nan) {
       const float x = core::from_bits(u);
       const std::uint32_t est = core::invsqrt_estimate_bits(u, core::InvSqrtRead::kLp64, kTop<V>);
@@ -785,17 +791,7 @@ struct Worker {
     cell.first_input = std::min(cell.first_input, u0);
     cell.last_input = std::max(cell.last_input, u1);
     // note<V> in ascending u: only the row's first input can set an extreme.
-    const std::uint32_t k = out_key(lo, false);
-    if (k < a.min_key[c][o] || (k == a.min_key[c][o] && u0 < cell.min_output_input)) {
-      a.min_key[c][o] = k;
-      cell.min_output = lo;
-      cell.min_output_input = u0;
-    }
-    if (k > a.max_key[c][o] || (k == a.max_key[c][o] && u0 < cell.max_output_input)) {
-      a.max_key[c][o] = k;
-      cell.max_output = lo;
-      cell.max_output_input = u0;
-    }
+    offer_extremes(a, c, o, out_key(lo, false), lo, u0);
     return true;
   }
 

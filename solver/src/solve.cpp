@@ -346,6 +346,20 @@ z3::expr candidates_differ(const Version& a, const Version& b, const SymInput& i
 
 }  // namespace
 
+namespace {
+
+// A sat answer's vector, replayed on floats: when a and b give other words
+// or status on it, it is e's distinguishing vector (verdict sat) and true.
+bool distinguishes(const Version& a, const Version& b, const Template& t, const Answer& ans, Equivalence& e) {
+  vectors::Vector v = vector_of(t, ans.values, "equiv-" + std::string(t.name));
+  if (!versions_differ(a, b, v.input())) return false;
+  e.verdict = Verdict::kSat;
+  e.vector = std::move(v);
+  return true;
+}
+
+}  // namespace
+
 Equivalence equiv(const Version& a, const Version& b, const Template& t, double timeout_s) {
   // Variants and mutants are compared under one arithmetic (their terms are
   // built with a's operations).
@@ -394,10 +408,7 @@ Equivalence equiv(const Version& a, const Version& b, const Template& t, double 
       return e;
     }
     if (ans.verdict == Verdict::kSat) {
-      vectors::Vector v = vector_of(t, ans.values, "equiv-" + std::string(t.name));
-      if (versions_differ(a, b, v.input())) {
-        e.verdict = Verdict::kSat;
-        e.vector = std::move(v);
+      if (distinguishes(a, b, t, ans, e)) {
         e.seconds = since(t0);
         return e;
       }
@@ -412,10 +423,7 @@ Equivalence equiv(const Version& a, const Version& b, const Template& t, double 
     const Answer ans = check(bt.finite && scan, bt.vars, timeout_s);
     e.steps.push_back("path " + step_line(std::string("the scan (hit, t) on template ") + std::string(t.name), ans));
     if (ans.verdict == Verdict::kSat) {
-      vectors::Vector v = vector_of(t, ans.values, "equiv-" + std::string(t.name));
-      if (versions_differ(a, b, v.input())) {
-        e.verdict = Verdict::kSat;
-        e.vector = std::move(v);
+      if (distinguishes(a, b, t, ans, e)) {
         e.seconds = since(t0);
         return e;
       }
