@@ -216,23 +216,24 @@ std::uint32_t RowShape(const std::uint32_t* HWY_RESTRICT y, std::uint32_t n, std
   return (any_bad ? 1u : 0u) | ((((all_or ^ all_and) & core::kSignBit) != 0 ? 1u : 0u) << 1);
 }
 
-// r[i] = double(from_bits(y[i])) * sq[i] - 1 (two roundings in double) for
-// i < n, n >= 1, and rmin / rmax = their min / max. The y[i] and sq[i] are
-// finite, so no r[i] is a NaN.
-void RelErrRow(const std::uint32_t* HWY_RESTRICT y, const double* HWY_RESTRICT sq, double* HWY_RESTRICT r,
-               std::uint32_t n, double* rmin, double* rmax) {
+// r[i] = double(from_bits(y[i])) * (sq[i] * scale) - 1 (sqrt(x) = sq[i] * scale,
+// exact: scale is a power of 2; then two roundings in double) for i < n,
+// n >= 1, and rmin / rmax = their min / max. The y[i] and sq[i] are finite,
+// so no r[i] is a NaN.
+void RelErrRow(const std::uint32_t* HWY_RESTRICT y, const double* HWY_RESTRICT sq, double scale,
+               double* HWY_RESTRICT r, std::uint32_t n, double* rmin, double* rmax) {
   const F64 dd;
   const hn::Rebind<float, F64> dfh;
   const hn::Rebind<std::uint32_t, F64> duh;
   const std::uint32_t L = static_cast<std::uint32_t>(hn::Lanes(dd));
-  const auto one = hn::Set(dd, 1.0);
+  const auto one = hn::Set(dd, 1.0), vscale = hn::Set(dd, scale);
   std::uint32_t i = 0;
   double l = std::numeric_limits<double>::infinity(), h = -l;
   if (n >= L) {
     auto vl = hn::Set(dd, l), vh = hn::Set(dd, h);
     for (; i + L <= n; i += L) {
       const auto yd = hn::PromoteTo(dd, hn::BitCast(dfh, hn::LoadU(duh, y + i)));
-      const auto v = hn::Sub(hn::Mul(yd, hn::LoadU(dd, sq + i)), one);
+      const auto v = hn::Sub(hn::Mul(yd, hn::Mul(hn::LoadU(dd, sq + i), vscale)), one);
       hn::StoreU(v, dd, r + i);
       vl = hn::Min(vl, v);
       vh = hn::Max(vh, v);
@@ -241,7 +242,7 @@ void RelErrRow(const std::uint32_t* HWY_RESTRICT y, const double* HWY_RESTRICT s
     h = hn::GetLane(hn::MaxOfLanes(dd, vh));
   }
   for (; i < n; ++i) {
-    r[i] = static_cast<double>(std::bit_cast<float>(y[i])) * sq[i] - 1.0;
+    r[i] = static_cast<double>(std::bit_cast<float>(y[i])) * (sq[i] * scale) - 1.0;
     l = r[i] < l ? r[i] : l;
     h = r[i] > h ? r[i] : h;
   }
@@ -633,6 +634,11 @@ struct Worker {
   std::uint32_t row_base = 0, row_m_lo = 0;
   std::array<std::array<std::uint32_t, kBlock>, 4> ys{};
   std::array<double, kBlock> sq{}, rs{};
+  // sqrt(x) of the row's input i: sqp[i] * sqs (the reference binade's
+  // sqrt and 2^k for normal rows, no copy; sq and 1 otherwise).
+  const double* sqp = sq.data();
+  double sqs = 1.0;
+  double sq_at(std::uint32_t i) const { return sqp[i] * sqs; }
 
   ErrAcc& err_of(int v, bool normal) { return normal ? var[v].normal : var[v].subnormal; }
   float x_at(std::uint32_t i) const { return core::from_bits(row_base | (row_m_lo + i)); }
@@ -747,9 +753,9 @@ struct Worker {
     double* r = rs.data();
     double rmin = 0, rmax = 0;
     if (simd) {
-      HWY_DYNAMIC_DISPATCH(RelErrRow)(y + i0, sq.data() + i0, r + i0, n - i0, &rmin, &rmax);
+      HWY_DYNAMIC_DISPATCH(RelErrRow)(y + i0, sqp + i0, sqs, r + i0, n - i0, &rmin, &rmax);
     } else {
-      for (std::uint32_t i = i0; i < n; ++i) r[i] = static_cast<double>(std::bit_cast<float>(y[i])) * sq[i] - 1.0;
+      for (std::uint32_t i = i0; i < n; ++i) r[i] = static_cast<double>(std::bit_cast<float>(y[i])) * sq_at(i) - 1.0;
       min_max(r, i0, n, rmin, rmax);
     }
     ErrAcc& err = err_of(V, pos_normal);
@@ -803,7 +809,7 @@ struct Worker {
     std::uint32_t i0 = 0;
     if (special_first) {
       const bool pf = pos_finite && ((base >> 23) & 0xFFu) != 0;  // +0 has no finite true value
-      note<V>(base, y[0], pf ? sq[0] : 0.0, pf, pos_normal);
+      note<V>(base, y[0], pf ? sq_at(0) : 0.0, pf, pos_normal);
       i0 = 1;
     }
     if (i0 >= n) return;
@@ -827,7 +833,7 @@ struct Worker {
     // The uniform rows with the SIMD passes only: --scalar keeps note<V> on
     // them, so that tests/invsqrt's SIMD-against-scalar comparison checks it.
     if (simd && !pos_finite && uniform_row<V>(base, m_lo, i0, n, lo, hi)) return;
-    for (std::uint32_t i = i0; i < n; ++i) note<V>(base | (m_lo + i), y[i], sq[i], pos_finite, pos_normal);
+    for (std::uint32_t i = i0; i < n; ++i) note<V>(base | (m_lo + i), y[i], sq_at(i), pos_finite, pos_normal);
   }
 
   void compute_ref(int parity) {
@@ -939,11 +945,13 @@ struct Worker {
     if (pos_normal) {
       if (!ref_ok[parity]) compute_ref(parity);
       kexp = (static_cast<int>(e) - (parity ? SweepResult::kRefOddExp : SweepResult::kRefEvenExp)) / 2;
-      const double scale = std::ldexp(1.0, kexp);
-      const double* rq = ref_sqrt[parity].data() + (m_lo - block_m0);
-      for (std::uint32_t i = 0; i < n; ++i) sq[i] = rq[i] * scale;
-    } else if (pos_finite) {
-      for (std::uint32_t i = 0; i < n; ++i) sq[i] = std::sqrt(static_cast<double>(x_at(i)));
+      sqp = ref_sqrt[parity].data() + (m_lo - block_m0);
+      sqs = std::ldexp(1.0, kexp);
+    } else {
+      if (pos_finite)
+        for (std::uint32_t i = 0; i < n; ++i) sq[i] = std::sqrt(static_cast<double>(x_at(i)));
+      sqp = sq.data();
+      sqs = 1.0;
     }
     account<0>(base, m_lo, n, pos_finite, pos_normal);
     account<1>(base, m_lo, n, pos_finite, pos_normal);
