@@ -216,7 +216,9 @@ inline Iv iv_around(double x, double e) {
 
 // Three-way sign with a bound: M == 0 means the value is exactly zero (every
 // term is zero: no term underflows); |x^| > e decides; otherwise unknown (2).
-inline int sign_with_bound(double x, double e, double m) {
+// (T: double for stage 1, binary128 for the tight tier.)
+template <typename T>
+inline int sign_with_bound(T x, T e, T m) {
   if (m == 0) return 0;
   if (x > e) return 1;
   if (x < -e) return -1;
@@ -264,13 +266,6 @@ inline bool enclose_roots_iv(const Iv& two_a, const Iv& disc, const Iv& bv, cons
   return true;
 }
 
-inline bool enclose_roots(const FastCoeffs& fc, RootEnclosure* out) {
-  const Iv two_a = iv_scale(iv_around(fc.A, fc.eA), 2);
-  const Iv disc = fc.eD == 0 ? Iv{fc.D, fc.D} : Iv{next_down(fc.D - fc.eD), next_up(fc.D + fc.eD)};
-  return enclose_roots_iv(two_a, disc, iv_around(fc.B, fc.eB), iv_scale(iv_around(fc.C, fc.eC), 2), fc.B >= 0,
-                          out);
-}
-
 // Either tier's result: the signs of A, B, C and disc, and enclosures of
 // their exact values.
 struct CoeffEnclosure {
@@ -296,6 +291,10 @@ inline CoeffEnclosure coeff_enclosure(const FastCoeffs& fc) {
 // The roots from either tier (exact A != 0, exact disc >= 0).
 inline bool enclose_roots_from(const CoeffEnclosure& c, RootEnclosure* out) {
   return enclose_roots_iv(iv_scale(c.A, 2), c.D, c.B, iv_scale(c.C, 2), c.bpos, out);
+}
+// Stage 1's roots.
+inline bool enclose_roots(const FastCoeffs& fc, RootEnclosure* out) {
+  return enclose_roots_from(coeff_enclosure(fc), out);
 }
 
 // ---- The tight tier: stage 1 in binary128 ------------------------------------
@@ -330,12 +329,6 @@ inline bool enclose_roots_from(const CoeffEnclosure& c, RootEnclosure* out) {
 // |disc^| <= (1 + 4 u_q) X^.)
 // Signs: M^ == 0 is an exact zero (as in stage 1), |x^| > e/2 decides.
 
-inline int sign_q(Quad x, Quad e, Quad m) {
-  if (m == 0) return 0;
-  if (x > e) return 1;
-  if (x < -e) return -1;
-  return 2;
-}
 inline Iv iv_of_quad(Quad x, Quad e) {
   return {next_down(static_cast<double>(x - e)), next_up(static_cast<double>(x + e))};
 }
@@ -345,11 +338,11 @@ inline CoeffEnclosure tight_coeffs(const float* q, const core::Ray& ray) {
   const Quad uq = static_cast<Quad>(0x1p-113);
   const Quad eA = 16 * uq * s.MA, eB = 24 * uq * s.MB, eC = 24 * uq * s.MC, eD = 56 * uq * s.X;
   CoeffEnclosure t;
-  t.sa = sign_q(s.A, eA / 2, s.MA);
-  t.sb = sign_q(s.B, eB / 2, s.MB);
-  t.sc = sign_q(s.C, eC / 2, s.MC);
+  t.sa = sign_with_bound<Quad>(s.A, eA / 2, s.MA);
+  t.sb = sign_with_bound<Quad>(s.B, eB / 2, s.MB);
+  t.sc = sign_with_bound<Quad>(s.C, eC / 2, s.MC);
   // disc == 0 is certain only when B = C = 0 exactly (as in stage 1).
-  t.sd = s.MB == 0 && s.MC == 0 ? 0 : sign_q(s.D, eD / 2, 1);
+  t.sd = s.MB == 0 && s.MC == 0 ? 0 : sign_with_bound<Quad>(s.D, eD / 2, 1);
   t.A = s.MA == 0 ? Iv{0.0, 0.0} : iv_of_quad(s.A, eA);
   t.B = s.MB == 0 ? Iv{0.0, 0.0} : iv_of_quad(s.B, eB);
   t.C = s.MC == 0 ? Iv{0.0, 0.0} : iv_of_quad(s.C, eC);
