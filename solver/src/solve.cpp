@@ -291,12 +291,8 @@ std::vector<std::pair<std::string, z3::expr>> local_variant_queries(const Versio
       core::BasicRay<Sym> ray;
       for (std::size_t k = 0; k < 3; ++k) ray.origin[k] = w[k], ray.direction[k] = w[3 + k];
       const Sym* q = w.data() + 6;
-      auto candidate = [&](const variants::Spec& s) {
-        std::optional<variants::Hoisted<Sym>> h;
-        if (s.hoist) h = variants::hoist_quadric<Scan>(q, ray.origin);
-        return variants::candidate<Scan>(q, ray, s, prof.eps, h ? &*h : nullptr);
-      };
-      const Sym ta = candidate(sa), tb = candidate(sb);
+      const Sym ta = variants::candidate_alone<Scan>(q, ray, sa, prof.eps);
+      const Sym tb = variants::candidate_alone<Scan>(q, ray, sb, prof.eps);
       out.emplace_back("the candidate t_finals[x] over every quadric and ray (16 words)",
                        !(ta.f.mk_is_nan() && tb.f.mk_is_nan()) && word(ta) != word(tb));
     }
@@ -332,9 +328,7 @@ z3::expr candidates_differ(const Version& a, const Version& b, const SymInput& i
     using Scan = MutantOps<typename VariantOpsOf<Base>::type::ValueOnly>;
     auto cand = [&](const Version& v) {
       MutantScope m(v.mutant);
-      std::optional<variants::Hoisted<Sym>> h;
-      if (v.spec.hoist) h = variants::hoist_quadric<Scan>(in.quads[0].data(), in.ray.origin);
-      return variants::candidate<Scan>(in.quads[0].data(), in.ray, v.spec, v.profile.eps, h ? &*h : nullptr);
+      return variants::candidate_alone<Scan>(in.quads[0].data(), in.ray, v.spec, v.profile.eps);
     };
     auto taken = [&](const Sym& t) {
       return Scan::both(Scan::lt(t, Scan::constant(core::kInitialTFinal)), Scan::ne(t, Scan::from_int(0)));

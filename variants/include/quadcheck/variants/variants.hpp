@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <type_traits>
 #include <string_view>
@@ -160,6 +161,16 @@ inline typename Ops::Value candidate(const W* q, const core::BasicRay<W>& ray, c
       });
     });
   });
+}
+
+// candidate() on its own (no call-level hoisting given): with s.hoist, what
+// hoist_quadric() precomputes for the call is computed here first.
+template <typename Ops, typename W>
+inline typename Ops::Value candidate_alone(const W* q, const core::BasicRay<W>& ray, const Spec& s,
+                                           core::EpsCompare eps) {
+  std::optional<Hoisted<typename Ops::Value>> h;
+  if (s.hoist) h = hoist_quadric<Ops>(q, ray.origin);
+  return candidate<Ops>(q, ray, s, eps, h ? &*h : nullptr);
 }
 
 // The normalisation of the hit's half gradient under `s`.
