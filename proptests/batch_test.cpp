@@ -185,15 +185,19 @@ rc::Gen<Grazing> gen_grazing(int kmin = 4, int kmax = 40, bool outside = false) 
   });
 }
 
-// What the kernel does with one quadric for one ray under p (the traced branch).
-core::Branch kernel_branch(const qv::Coeffs& q, const core::Ray& r, const core::Profile& p) {
+// What the kernel does with one quadric for one ray under p (its trace, and
+// the traced branch).
+core::QuadTrace kernel_trace(const qv::Coeffs& q, const core::Ray& r, const core::Profile& p) {
   core::KernelInput in;
   in.ray = r;
   in.num_quads = 1;
   in.coeffs = q;
   core::Trace tr;
   (void)core::evaluate(in, p, &tr);
-  return tr.quads[0].branch;
+  return tr.quads[0];
+}
+core::Branch kernel_branch(const qv::Coeffs& q, const core::Ray& r, const core::Profile& p) {
+  return kernel_trace(q, r, p).branch;
 }
 
 // skip_certified on one quadric and ray, with the inputs loaded under p and
@@ -261,6 +265,82 @@ QC_PROP(Skip, CertifiesClearMisses, 300, ()) {
   RC_ASSERT(certified(g.quad, g.ray, p));
 }
 
+// ---- The second skip: cannot beat the current best --------------------------
+
+namespace {
+// The kernel's 2*A (batch.cpp's two_a: an exact scaling, never flushed).
+float two_a_of(const core::QuadTrace& t) { return 2.0F * t.A; }
+// Candidate bests around a root t: t stepped by -8..8 ulps, t (1 +- 2^-j),
+// and any positive float up to the initial t_final.
+rc::Gen<float> gen_best_near(float t) {
+  return rc::gen::exec([t] {
+    switch (*rc::gen::inRange(0, 3)) {
+      case 0: return core::from_bits(static_cast<std::uint32_t>(static_cast<std::int64_t>(core::bits(t)) +
+                                                                *rc::gen::inRange(-8, 9)));
+      case 1: return static_cast<float>(static_cast<double>(t) *
+                                        (1 + *rc::gen::element(-1.0, 1.0) * std::ldexp(1.0, -*rc::gen::inRange(1, 30))));
+      default: return core::from_bits(*rc::gen::inRange(1u, core::bits(core::kInitialTFinal) + 1));
+    }
+  });
+}
+}  // namespace
+
+// The bound itself: wherever cannot_beat certifies a quadric against a best
+// t, neither of the kernel's roots is below it (so the scan's strict `<`
+// cannot take it), under every profile; on grazing rays (near a double
+// root, where ds is least accurate), family, scaled and raw-bit vectors,
+// with bests a few ulps around the smaller root.
+QC_PROP(Skip, CannotBeatMeansNoRootBelowBest, 3000, ()) {
+  const core::Profile p = *gen_profile();
+  core::Ray ray;
+  std::vector<qv::Coeffs> quads;
+  if (*rc::gen::inRange(0, 2) == 0) {
+    const Grazing g = *gen_grazing();
+    ray = g.ray;
+    quads = {g.quad};
+  } else {
+    const qv::Vector v = *gen_any_vector();
+    ray = v.ray;
+    quads = v.quads;
+  }
+  int certified_count = 0;
+  for (const auto& q : quads) {
+    const core::QuadTrace t = kernel_trace(q, ray, p);
+    if (t.branch == core::Branch::kAZero || t.branch == core::Branch::kDiscNegative) continue;
+    const float lo = std::isnan(t.t0) ? t.t1 : std::isnan(t.t1) ? t.t0 : std::min(t.t0, t.t1);
+    for (int k = 0; k < 8; ++k) {
+      const float best = *gen_best_near(std::isfinite(lo) && lo > 0 ? lo : core::kInitialTFinal);
+      if (!(best > 0 && best <= core::kInitialTFinal)) continue;
+      if (!core::cannot_beat_scalar(two_a_of(t), t.B, t.disc, best)) continue;
+      ++certified_count;
+      RC_LOG() << "certified against " << hex(best) << ", roots " << hex(t.t0) << " " << hex(t.t1) << " (A "
+               << hex(t.A) << " B " << hex(t.B) << " disc " << hex(t.disc) << ") under " << core::to_spec(p) << "\n";
+      RC_ASSERT(!(t.t0 < best));
+      RC_ASSERT(!(t.t1 < best));
+    }
+  }
+  RC_CLASSIFY(certified_count > 0, "certified");
+}
+
+// Not vacuous: a sphere in front of the origin (centre at 2-1000 along the
+// z axis, radius 0.01-0.9 of that), hit near its axis, is certified against
+// any best below its near root by a relative 2^-8.
+QC_PROP(Skip, CannotBeatCertifiesClearCases, 300, ()) {
+  const core::Profile p = *gen_profile();
+  const double dist = *rc::gen::inRange(2, 1001);
+  const double rad = dist * *rc::gen::inRange(1, 90) / 100.0;
+  const double dz = *rc::gen::inRange(1, 9) / 4.0, off = rad / dist * dz / 200;  // within half the tangent's angle
+  const core::Ray ray{{0, 0, 0},
+                      {static_cast<float>(*rc::gen::inRange(-100, 101) * off),
+                       static_cast<float>(*rc::gen::inRange(-100, 101) * off), static_cast<float>(dz)}};
+  const qv::Coeffs q{1, 0, 0, 0, 1, 0, 0, 1, static_cast<float>(-dist), static_cast<float>(dist * dist - rad * rad)};
+  const core::QuadTrace t = kernel_trace(q, ray, p);
+  RC_LOG() << "branch " << core::branch_name(t.branch) << " t0 " << t.t0 << " t1 " << t.t1 << "\n";
+  RC_ASSERT(t.branch == core::Branch::kNearRoot);
+  const float best = static_cast<float>(static_cast<double>(t.t0) * (1 - 0x1p-8));
+  RC_ASSERT(core::cannot_beat_scalar(two_a_of(t), t.B, t.disc, best));
+}
+
 // Skipped against unskipped evaluation, word for word, on every target:
 // camera scenes (one origin, many rays) of family, scaled and raw-bit
 // quadrics and of the stress families, with grazing rays among them; and
@@ -270,8 +350,34 @@ QC_PROP(Skip, ChangesNoWord, 300, ()) {
   const core::Profile p = *gen_profile();
   qv::Vector base;
   std::vector<core::Ray> rays;
-  const int kind = *rc::gen::element(0, 1, 2);
-  if (kind == 0) {
+  const int kind = *rc::gen::element(0, 1, 2, 3);
+  if (kind == 3) {
+    // a stacked camera: a sphere, copies of it scaled by other factors (the
+    // same surface, roots a few ulps apart: bests at the bound's edge), and
+    // spheres behind it; rays through it and grazing it
+    const SphereView v = *gen_sphere_view();
+    const Grazing g0 = grazing_ray(v, 0, 0);
+    base = assemble(g0.ray, {g0.quad});
+    const int copies = *rc::gen::inRange(1, 8);
+    for (int c = 0; c < copies; ++c) {
+      qv::Coeffs q = g0.quad;
+      const double f = *rc::gen::element(3.0, 0.7, 1.0 / 3, 1.1, -1.0, -2.5);
+      for (auto& x : q) x = static_cast<float>(x * f);
+      base.quads.push_back(q);
+    }
+    const int behind = *rc::gen::inRange(0, 6);
+    for (int c = 0; c < behind; ++c) {
+      SphereView w = v;
+      for (std::size_t i = 0; i < 3; ++i) w.c[i] = v.o[i] + (v.c[i] - v.o[i]) * (1.5 + c);
+      base.quads.push_back(grazing_ray(w, 0, 0).quad);
+    }
+    if (*rc::gen::inRange(0, 2) == 0) std::reverse(base.quads.begin(), base.quads.end());
+    base.num_quads = static_cast<std::int32_t>(base.quads.size());
+    const int n = *rc::gen::inRange(1, 65);
+    for (int k = 0; k < n; ++k)
+      rays.push_back(grazing_ray(v, *rc::gen::element(-0.9, -0.5, -0.1, 0.0) + *gen_tangent_offset(4, 40, false),
+                                 *rc::gen::inRange(0, 628) / 100.0).ray);
+  } else if (kind == 0) {
     // a grazing camera: spheres seen from one origin, up to 64 rays grazing
     // one of them within 2^-4 to 2^-40 of the tangent (whole vectors of lanes
     // near the bound's edge)
@@ -311,7 +417,8 @@ QC_PROP(Skip, ChangesNoWord, 300, ()) {
   core::evaluate_rays(k.out_init, k.num_quads, k.coeffs, rays, p, skipped, core::BatchOptions{true, true, true}, &st);
   core::evaluate_rays(k.out_init, k.num_quads, k.coeffs, rays, p, plain, core::BatchOptions{true, true, false});
   RC_CLASSIFY(st.skipped > 0, "skipped some");
-  RC_TAG(kind == 0 ? "grazing camera" : kind == 1 ? "generated scene" : "stress scene");
+  RC_CLASSIFY(st.beaten > 0, "roots left out");
+  RC_TAG(kind == 0 ? "grazing camera" : kind == 1 ? "generated scene" : kind == 2 ? "stress scene" : "stacked camera");
   for (std::size_t i = 0; i < rays.size(); ++i) {
     RC_LOG() << "ray " << i << " profile " << core::to_spec(p) << " target " << core::batch_target() << "\n";
     RC_ASSERT(show(skipped[i]) == show(plain[i]));

@@ -24,6 +24,11 @@
 // the quadrics some lane may not miss, in ascending order. A skipped
 // quadric's t_finals[x] is certainly 0, which the scan never takes, so each
 // lane still meets its nonzero candidates in the scalar order.
+// Then, for each quadric computed, once its A, B and disc are known, the
+// roots (a sqrt and two divisions) are left out when no lane can win with
+// them: each lane continues, has a NaN disc, or cannot beat its current best
+// (core/skip.hpp's cannot_beat). The best so far is the scalar scan's, so
+// the lanes' remaining candidates still come in the scalar order.
 //
 // The epsilon compares. float(0.0008) = 0x3A51B717 lies below the double
 // 0.0008 and the next float 0x3A51B718 above it, so for a float t
@@ -79,24 +84,32 @@ struct VOps {
   static HWY_INLINE VF sqrt(VF a) { return flush(hn::Sqrt(a)); }
 };
 
-// The skip test of core/skip.hpp on lanes, in the order of its
-// skip_products and skip_form (whose templates, compiled outside Highway's
-// per-target code, cannot take lanes), with plain IEEE operations: the
-// bound covers their rounding and underflow, flushed or not.
-struct SkipDir {
-  VF xx, yy, zz, xy, xz, yz;
+// core/skip.hpp's tests on lanes: skip_tests.inc, compiled for this target
+// (the one spelling of skip_products, skip_form and cannot_beat), over plain
+// IEEE lane operations: the bounds cover their rounding and underflow,
+// flushed or not.
+#include "quadcheck/core/skip_tests.inc"
+struct LaneOps {
+  static HWY_INLINE VF mul(VF x, VF y) { return hn::Mul(x, y); }
+  static HWY_INLINE VF add(VF x, VF y) { return hn::Add(x, y); }
+  static HWY_INLINE VF sub(VF x, VF y) { return hn::Sub(x, y); }
+  static HWY_INLINE VF abs(VF x) { return hn::Abs(x); }
+  static HWY_INLINE VF neg(VF x) { return hn::Neg(x); }
+  static HWY_INLINE VF flip_sign(VF x, VF s) { return hn::Xor(x, hn::And(s, hn::SignBit(DF()))); }
+  static HWY_INLINE VF next_up(VF x) { return step(x, 1u); }
+  static HWY_INLINE VF next_down(VF x) { return step(x, ~0u); }
+  static HWY_INLINE MF le(VF x, VF y) { return hn::Le(x, y); }
+  static HWY_INLINE MF gt_zero(VF x) { return hn::Gt(x, hn::Zero(DF())); }
+  static HWY_INLINE MF lt_inf(VF x) { return hn::Lt(x, hn::Inf(DF())); }
+  static HWY_INLINE MF both(MF x, MF y) { return hn::And(x, y); }
+  // the bits plus k modulo 2^32, as BeatScalarOps' unsigned arithmetic
+  static HWY_INLINE VF step(VF x, std::uint32_t k) {
+    const DF d;
+    const hn::RebindToUnsigned<DF> du;
+    return hn::BitCast(d, hn::Add(hn::BitCast(du, x), hn::Set(du, k)));
+  }
 };
-HWY_INLINE SkipDir SkipProducts(VF dx, VF dy, VF dz) {
-  return SkipDir{hn::Mul(dx, dx), hn::Mul(dy, dy), hn::Mul(dz, dz),
-                 hn::Mul(dx, dy), hn::Mul(dx, dz), hn::Mul(dy, dz)};
-}
-HWY_INLINE VF SkipForm(const float* k, const SkipDir& p) {
-  const DF d;
-  const VF s01 = hn::Add(hn::Mul(hn::Set(d, k[0]), p.xx), hn::Mul(hn::Set(d, k[1]), p.yy));
-  const VF s23 = hn::Add(hn::Mul(hn::Set(d, k[2]), p.zz), hn::Mul(hn::Set(d, k[3]), p.xy));
-  const VF s45 = hn::Add(hn::Mul(hn::Set(d, k[4]), p.xz), hn::Mul(hn::Set(d, k[5]), p.yz));
-  return hn::Add(hn::Add(s01, s23), s45);
-}
+using SkipDir = std::array<VF, 6>;
 
 // One quadric's coefficients (already loaded, i.e. flushed under FTZ) and
 // the doubled ones the listing forms (2*b, 2*c, 2*d, 2*f, 2*g, 2*i).
@@ -130,11 +143,16 @@ HWY_INLINE Quad Doubled(Quad q) {
   return q;
 }
 
-// t_finals[x] for each lane: core::quadratic then core::quad_candidate, with
-// the `continue` branches giving 0. kHoistC: C is given (computed once for
-// the shared origin by core::quadratic).
+// A quadric's A, B and disc for each lane (core::quadratic, then
+// core::discriminant), and whether the lane takes a `continue` branch
+// (A == 0 or disc < 0). kHoistC: C is given (computed once for the shared
+// origin by core::quadratic).
+struct Abc {
+  VF two_a, B, disc;
+  MF skip;  // A == 0 or disc < 0: t_finals[x] = 0
+};
 template <bool kFtz, bool kHoistC>
-HWY_INLINE VF Candidate(const Quad& q, const RayV& r, VF c_given, VF below, VF above) {
+HWY_INLINE Abc Quadratic(const Quad& q, const RayV& r, VF c_given) {
   using O = VOps<kFtz>;
   const DF d;
   const VF two = hn::Set(d, 2.0F), four = hn::Set(d, 4.0F), zero = hn::Zero(d);
@@ -178,18 +196,36 @@ HWY_INLINE VF Candidate(const Quad& q, const RayV& r, VF c_given, VF below, VF a
 
   const MF a_zero = hn::Eq(A, zero);
   const VF disc = O::sub(O::mul(B, B), O::mul(hn::Mul(four, A), C));
-  const MF skip1 = hn::Or(a_zero, hn::Lt(disc, zero));
-  const VF ds = hn::Sqrt(disc);
   // 2*A is 0 only where A == 0, a lane skipped anyway: divide by 1 there, so
   // that no lane divides by zero (the scalar targets divide with C's `/`,
   // which the sanitizer build traps on zero).
   const VF two_a = hn::IfThenElse(a_zero, hn::Set(d, 1.0F), hn::Mul(two, A));
-  const VF minus_b = hn::Xor(B, hn::SignBit(d));
-  const VF t0 = O::div(O::sub(minus_b, ds), two_a);
-  const VF t1 = O::div(O::add(minus_b, ds), two_a);
-  const MF skip = hn::Or(skip1, hn::Lt(t1, below));
+  return Abc{two_a, B, disc, hn::Or(a_zero, hn::Lt(disc, zero))};
+}
+
+// t_finals[x] for each lane from its A, B and disc: core::roots and the
+// rest of core::quad_candidate, with the `continue` branches giving 0.
+template <bool kFtz>
+HWY_INLINE VF Roots(const Abc& s, VF below, VF above) {
+  using O = VOps<kFtz>;
+  const DF d;
+  const VF ds = hn::Sqrt(s.disc);
+  const VF minus_b = hn::Xor(s.B, hn::SignBit(d));
+  const VF t0 = O::div(O::sub(minus_b, ds), s.two_a);
+  const VF t1 = O::div(O::add(minus_b, ds), s.two_a);
+  const MF skip = hn::Or(s.skip, hn::Lt(t1, below));
   const VF tf = hn::IfThenElse(hn::Gt(t0, above), t0, t1);
   return hn::IfThenZeroElse(skip, tf);
+}
+
+// Whether no lane of a quadric's A, B, disc can change the lanes' scan:
+// each lane continues (A == 0, disc < 0), has a NaN disc (its roots are NaN,
+// which `t < best` never takes), or cannot beat its best (core/skip.hpp).
+// Lanes outside `valid` do not count.
+HWY_INLINE bool NoneCanWin(const Abc& s, VF best, MF valid) {
+  const DF d;
+  const MF beaten = cannot_beat<LaneOps>(s.two_a, s.B, s.disc, best);
+  return hn::AllTrue(d, hn::Or(hn::Not(valid), hn::Or(s.skip, hn::Or(hn::IsNaN(s.disc), beaten))));
 }
 
 // The scan's update, `t_finals[x] < t_final && t_finals[x] != 0`.
@@ -246,21 +282,23 @@ HWY_INLINE void Hit(VF t, const RayV& r, const VF* w, int lp64, std::uint32_t be
 // neg_tau, dsafe), or null (needs chost). `ray`: six arrays (px py pz dx dy
 // dz, loaded), `count` a multiple of the lane count, of which the first
 // `live` are rays of the call (the rest padding). Ray r's index to
-// idx_out[r], its hit words 0-6 to words_out[k * stride + r]. Returns the
-// live ray-quadric tests skipped: a quadric is left out for a vector of rays
-// when the skip test proves, for every lane, that the kernel's disc < 0
-// (t_finals[x] = 0, which the scan never takes).
+// idx_out[r], its hit words 0-6 to words_out[k * stride + r]. Counts the
+// live ray-quadric tests left out: counts[0] those a quadric was left out
+// for because the skip test proves, for every lane, that the kernel's disc
+// < 0 (t_finals[x] = 0, which the scan never takes); with `beat`,
+// counts[1] those whose roots were not computed because no lane could win
+// with them (NoneCanWin).
 template <bool kFtz, bool kHoistC>
-HWY_INLINE std::uint64_t SharedImpl(const float* scene, const float* chost, const float* skip, int n,
-                                    const float* const* ray, std::size_t count, std::size_t live,
-                                    float below_f, float above_f, int lp64, std::uint32_t beyond,
-                                    std::int32_t* idx_out, float* words_out, std::size_t stride) {
+HWY_INLINE void SharedImpl(const float* scene, const float* chost, const float* skip, int beat, int n,
+                           const float* const* ray, std::size_t count, std::size_t live, float below_f,
+                           float above_f, int lp64, std::uint32_t beyond, std::int32_t* idx_out,
+                           float* words_out, std::size_t stride, std::uint64_t* counts) {
   const DF d;
   const DI di;
   const std::size_t L = hn::Lanes(d);
   const VF below = hn::Set(d, below_f), above = hn::Set(d, above_f);
   const MF all = hn::FirstN(d, L);
-  std::uint64_t skipped = 0;
+  std::uint64_t skipped = 0, beaten = 0;
   for (std::size_t r0 = 0; r0 < count; r0 += L) {
     const RayV r = MakeRay<kFtz>(hn::LoadU(d, ray[0] + r0), hn::LoadU(d, ray[1] + r0),
                                  hn::LoadU(d, ray[2] + r0), hn::LoadU(d, ray[3] + r0),
@@ -272,7 +310,7 @@ HWY_INLINE std::uint64_t SharedImpl(const float* scene, const float* chost, cons
     float dmax = std::numeric_limits<float>::infinity();
     SkipDir dd{};
     if (kHoistC && skip) {
-      dd = SkipProducts(r.dx, r.dy, r.dz);
+      dd = skip_products<LaneOps>(r.dx, r.dy, r.dz);
       const MF num = hn::And(hn::Eq(r.dx, r.dx), hn::And(hn::Eq(r.dy, r.dy), hn::Eq(r.dz, r.dz)));
       if (hn::AllTrue(d, num))
         dmax = hn::GetLane(hn::MaxOfLanes(d, hn::Max(hn::Abs(r.dx), hn::Max(hn::Abs(r.dy), hn::Abs(r.dz)))));
@@ -285,7 +323,9 @@ HWY_INLINE std::uint64_t SharedImpl(const float* scene, const float* chost, cons
       std::uint64_t out = 0;
       for (int x = 0; x < n; ++x) {
         const float* k = skip + static_cast<std::size_t>(x) * 8;
-        const bool certain = hn::AllTrue(d, hn::Lt(SkipForm(k, dd), hn::Set(d, k[6])));
+        const SkipDir form{hn::Set(d, k[0]), hn::Set(d, k[1]), hn::Set(d, k[2]),
+                           hn::Set(d, k[3]), hn::Set(d, k[4]), hn::Set(d, k[5])};
+        const bool certain = hn::AllTrue(d, hn::Lt(skip_form<LaneOps>(form, dd), hn::Set(d, k[6])));
         out |= static_cast<std::uint64_t>(certain & (dmax <= k[7])) << x;
       }
       todo &= ~out;
@@ -299,7 +339,12 @@ HWY_INLINE std::uint64_t SharedImpl(const float* scene, const float* chost, cons
                    hn::Set(d, s[8]),  hn::Set(d, s[9]),  hn::Set(d, s[10]), hn::Set(d, s[11]),
                    hn::Set(d, s[12]), hn::Set(d, s[13]), hn::Set(d, s[14]), hn::Set(d, s[15])};
       const VF c = kHoistC ? hn::Set(d, chost[x]) : hn::Zero(d);
-      Scan(Candidate<kFtz, kHoistC>(q, r, c, below, above), all, x, best, index);
+      const Abc abc = Quadratic<kFtz, kHoistC>(q, r, c);
+      if (beat && NoneCanWin(abc, best, all)) {
+        beaten += lanes_live;
+        continue;
+      }
+      Scan(Roots<kFtz>(abc, below, above), all, x, best, index);
     }
     hn::StoreU(index, di, idx_out + r0);
     if (hn::AllTrue(di, hn::Lt(index, hn::Zero(di)))) continue;
@@ -308,32 +353,33 @@ HWY_INLINE std::uint64_t SharedImpl(const float* scene, const float* chost, cons
     for (int k = 0; k < 10; ++k) w[k] = hn::GatherIndex(d, scene + k, at);
     Hit<kFtz>(best, r, w, lp64, beyond, words_out + r0, stride);
   }
-  return skipped;
+  counts[0] = skipped;
+  counts[1] = beaten;
 }
 
-std::uint64_t Shared(const float* scene, const float* chost, const float* skip, int n, const float* const* ray,
-                     std::size_t count, std::size_t live, int ftz, float below, float above, int lp64,
-                     std::uint32_t beyond, std::int32_t* idx_out, float* words_out, std::size_t stride) {
+void Shared(const float* scene, const float* chost, const float* skip, int beat, int n, const float* const* ray,
+            std::size_t count, std::size_t live, int ftz, float below, float above, int lp64, std::uint32_t beyond,
+            std::int32_t* idx_out, float* words_out, std::size_t stride, std::uint64_t* counts) {
+  auto run = [&]<bool kFtz, bool kHoistC>() {
+    SharedImpl<kFtz, kHoistC>(scene, chost, kHoistC ? skip : nullptr, beat, n, ray, count, live, below, above, lp64,
+                              beyond, idx_out, words_out, stride, counts);
+  };
   if (ftz) {
-    if (chost)
-      return SharedImpl<true, true>(scene, chost, skip, n, ray, count, live, below, above, lp64, beyond, idx_out,
-                                    words_out, stride);
-    return SharedImpl<true, false>(scene, chost, nullptr, n, ray, count, live, below, above, lp64, beyond, idx_out,
-                                   words_out, stride);
+    if (chost) return run.template operator()<true, true>();
+    return run.template operator()<true, false>();
   }
-  if (chost)
-    return SharedImpl<false, true>(scene, chost, skip, n, ray, count, live, below, above, lp64, beyond, idx_out,
-                                   words_out, stride);
-  return SharedImpl<false, false>(scene, chost, nullptr, n, ray, count, live, below, above, lp64, beyond, idx_out,
-                                  words_out, stride);
+  if (chost) return run.template operator()<false, true>();
+  return run.template operator()<false, false>();
 }
 
 // Calls with quadrics of their own. `stage`: for quadric x and coefficient k
 // the lanes' values at stage[(x * 10 + k) * L + l] (loaded; 0 beyond a
 // lane's count), `ray`: six arrays of L, `nq`: each lane's num_quads, `n`
 // the largest. Writes L entries of idx_out and words 0-6 to words_out[k * L + l].
+// With `beat`, a quadric's roots are not computed where no lane can win with
+// them (NoneCanWin).
 template <bool kFtz>
-HWY_INLINE void StagedImpl(const float* stage, const float* ray, const std::int32_t* nq, int n,
+HWY_INLINE void StagedImpl(const float* stage, const float* ray, const std::int32_t* nq, int n, int beat,
                            float below_f, float above_f, int lp64, std::uint32_t beyond,
                            std::int32_t* idx_out, float* words_out) {
   const DF d;
@@ -361,7 +407,9 @@ HWY_INLINE void StagedImpl(const float* stage, const float* ray, const std::int3
     q.j = hn::LoadU(d, s + 9 * L);
     q = Doubled<kFtz>(q);
     const MF valid = hn::RebindMask(d, hn::Lt(hn::Set(di, x), counts));
-    Scan(Candidate<kFtz, false>(q, r, hn::Zero(d), below, above), valid, x, best, index);
+    const Abc abc = Quadratic<kFtz, false>(q, r, hn::Zero(d));
+    if (beat && NoneCanWin(abc, best, valid)) continue;
+    Scan(Roots<kFtz>(abc, below, above), valid, x, best, index);
   }
   hn::StoreU(index, di, idx_out);
   if (hn::AllTrue(di, hn::Lt(index, hn::Zero(di)))) return;
@@ -373,10 +421,10 @@ HWY_INLINE void StagedImpl(const float* stage, const float* ray, const std::int3
   Hit<kFtz>(best, r, w, lp64, beyond, words_out, L);
 }
 
-void Staged(const float* stage, const float* ray, const std::int32_t* nq, int n, int ftz, float below,
+void Staged(const float* stage, const float* ray, const std::int32_t* nq, int n, int beat, int ftz, float below,
             float above, int lp64, std::uint32_t beyond, std::int32_t* idx_out, float* words_out) {
-  if (ftz) return StagedImpl<true>(stage, ray, nq, n, below, above, lp64, beyond, idx_out, words_out);
-  return StagedImpl<false>(stage, ray, nq, n, below, above, lp64, beyond, idx_out, words_out);
+  if (ftz) return StagedImpl<true>(stage, ray, nq, n, beat, below, above, lp64, beyond, idx_out, words_out);
+  return StagedImpl<false>(stage, ray, nq, n, beat, below, above, lp64, beyond, idx_out, words_out);
 }
 
 static_assert(hn::MaxLanes(DF()) <= 16, "batch.cpp pads to 16 lanes");
@@ -563,15 +611,18 @@ void rays_impl(const Words8& out_init, std::int32_t num_quads, std::span<const f
     for (std::size_t k = 0; k < 6; ++k) rp[k] = ray_ptr[k] + r0;
     float* words = sc.words.data() + r0;
     const std::size_t live = r0 < count ? std::min(m, count - r0) : 0;
-    std::uint64_t skipped = 0;  // of the run that stands (the flushing one if it ran)
+    std::uint64_t counts[2] = {0, 0};  // of the run that stands (the flushing one if it ran)
     const bool flushed = ftz_checked(ftz, opt.ftz_flags, [&](int flush) {
-      skipped = HWY_DYNAMIC_DISPATCH(batch_simd::Shared)(
-          sc.scene.data(), chost, skipdata, static_cast<int>(n), rp, m, live, flush, below_threshold(prof.eps),
-          kEpsilonAsFloat, prof.read == InvSqrtRead::kLp64 ? 1 : 0, prof.beyond, sc.index.data() + r0, words,
-          padded);
+      HWY_DYNAMIC_DISPATCH(batch_simd::Shared)
+      (sc.scene.data(), chost, skipdata, opt.skip ? 1 : 0, static_cast<int>(n), rp, m, live, flush,
+       below_threshold(prof.eps), kEpsilonAsFloat, prof.read == InvSqrtRead::kLp64 ? 1 : 0, prof.beyond,
+       sc.index.data() + r0, words, padded, counts);
     }, [&] { return any_subnormal_word(words, padded, sc.index.data() + r0, m); });
     if (stats && flushed) stats->flushed += m;
-    if (stats) stats->skipped += skipped;
+    if (stats) {
+      stats->skipped += counts[0];
+      stats->beaten += counts[1];
+    }
   }
   for (std::size_t i = 0; i < count; ++i)
     out[i] = finish(KernelInput{out_init, rays[i], num_quads, coeffs}, sc.index[i],
@@ -579,7 +630,7 @@ void rays_impl(const Words8& out_init, std::int32_t num_quads, std::span<const f
 }
 
 // Calls with quadrics of their own (every one status_ok), lane by lane.
-void staged_impl(std::span<const KernelInput* const> in, const Profile& prof, Output* const* out) {
+void staged_impl(std::span<const KernelInput* const> in, const Profile& prof, Output* const* out, bool beat) {
   Scratch& sc = scratch();
   const std::size_t L = HWY_DYNAMIC_DISPATCH(batch_simd::LaneCount)();
   sc.stage.resize(layout::kMaxQuads * layout::kCoeffsPerQuad * L);
@@ -611,7 +662,7 @@ void staged_impl(std::span<const KernelInput* const> in, const Profile& prof, Ou
       }
       ftz_checked(prof.sub == Subnormals::kFlushToZero, true, [&](int flush) {
         HWY_DYNAMIC_DISPATCH(batch_simd::Staged)
-        (sc.stage.data(), sc.lane_ray.data(), sc.nq.data(), n, flush, below_threshold(prof.eps), kEpsilonAsFloat,
+        (sc.stage.data(), sc.lane_ray.data(), sc.nq.data(), n, beat ? 1 : 0, flush, below_threshold(prof.eps), kEpsilonAsFloat,
          prof.read == InvSqrtRead::kLp64 ? 1 : 0, prof.beyond, sc.index.data(), sc.words.data());
       }, [&] { return any_subnormal_word(sc.words.data(), L, sc.index.data(), L); });
       for (std::size_t l = 0; l < L && c0 + l < in.size(); ++l)
@@ -655,7 +706,7 @@ void batch_impl(std::span<const KernelInput> in, const Profile& prof, std::span<
     }
     i = j;
   }
-  if (!staged.empty()) staged_impl(staged, prof, staged_out.data());
+  if (!staged.empty()) staged_impl(staged, prof, staged_out.data(), opt.skip);
 }
 
 }  // namespace

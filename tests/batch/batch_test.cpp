@@ -148,6 +148,52 @@ TEST(Batch, ThreadsAndHoisting) {
     }
 }
 
+// A camera (20x20 rays from the origin) whose every ray hits a large sphere
+// (quadric 0, t about 5) in front of 49 small ones (t above 25): with
+// skipping, each of the 49 is left out for each ray, before computing by the
+// miss bound or after A, B and disc because its roots cannot beat t = 5
+// (BatchStats::beaten); the words equal the scalar model's, and those
+// without skipping, under every profile corner and target. With the large
+// sphere last, the small ones come first and nothing is beaten: the same
+// words again.
+TEST_F(Targets, HiddenQuadricsCannotBeatTheNearestHit) {
+  std::vector<float> coeffs{1, 0, 0, 0, 1, 0, 0, 1, -10, 75};  // centre (0, 0, 10), radius 5
+  for (int k = 0; k < 49; ++k) {
+    const float cx = static_cast<float>((k % 7 - 3) * 2), cy = static_cast<float>((k / 7 - 3) * 2), cz = 30.0F + static_cast<float>(k);
+    for (float w : {1.0F, 0.0F, 0.0F, -cx, 1.0F, 0.0F, -cy, 1.0F, -cz, cx * cx + cy * cy + cz * cz - 1.0F})
+      coeffs.push_back(w);
+  }
+  std::vector<float> reversed;
+  for (int x = 49; x >= 0; --x)
+    reversed.insert(reversed.end(), coeffs.begin() + x * 10, coeffs.begin() + x * 10 + 10);
+  std::vector<qc::Ray> rays;
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j)
+      rays.push_back({{0, 0, 0}, {-0.2F + 0.02F * static_cast<float>(j), -0.2F + 0.02F * static_cast<float>(i), 1}});
+  const std::size_t rear = rays.size() * 49;
+  for (auto t : qc::batch_targets()) {
+    qc::force_batch_target(t);
+    for (const auto& p : profile_corners())
+      for (int order = 0; order < 2; ++order) {
+        const std::vector<float>& c = order == 0 ? coeffs : reversed;
+        std::vector<qc::Output> on(rays.size()), off(rays.size());
+        qc::BatchStats st;
+        qc::evaluate_rays({}, 50, c, rays, p, on, {}, &st);
+        qc::evaluate_rays({}, 50, c, rays, p, off, qc::BatchOptions{true, true, false});
+        if (order == 0) {
+          EXPECT_GT(st.beaten, 0u) << qc::to_spec(p);
+          EXPECT_EQ(st.skipped + st.beaten, rear) << qc::to_spec(p) << " target " << qc::batch_target();
+        }
+        for (std::size_t i = 0; i < rays.size(); ++i) {
+          const qc::Output want = qc::evaluate(qc::KernelInput{{}, rays[i], 50, c}, p);
+          ASSERT_TRUE(want.hit());
+          ASSERT_EQ(hex_words(on[i]), hex_words(want)) << qc::to_spec(p) << " ray " << i << " order " << order;
+          ASSERT_EQ(hex_words(off[i]), hex_words(want)) << qc::to_spec(p) << " ray " << i << " order " << order;
+        }
+      }
+  }
+}
+
 // t1 at and around float(0.0008), where eps=double and eps=float differ: the
 // planes z = 0 and z = t (z^2 - t z = 0) seen from the origin along +z give
 // A = 1, B = -t, C = 0, so t0 = 0 and t1 = t exactly.

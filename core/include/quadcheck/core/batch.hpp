@@ -28,7 +28,11 @@
 //    when core/skip.hpp's certified bound proves, for each of them, that the
 //    kernel's float disc is negative (its `continue`: t_finals[x] = 0, which
 //    the scan never takes), so no word can change; the bound is switched
-//    off where it would not hold (NaN or infinite inputs, overflow).
+//    off where it would not hold (NaN or infinite inputs, overflow). And
+//    once a quadric's A, B and disc are known, its roots are not computed
+//    when, for each ray of the vector, the kernel continues or
+//    core/skip.hpp's cannot_beat proves that neither root is below the ray's
+//    current nearest t (the scan's `<` is strict: it cannot take them).
 #pragma once
 
 #include <cstddef>
@@ -44,7 +48,10 @@ namespace quadcheck::core {
 struct BatchOptions {
   bool hoist = true;     // compute C once per shared origin (camera images)
   bool ftz_flags = true; // FTZ: skip the flushing where the CPU's flags prove no subnormal arose
-  bool skip = true;      // with hoist: leave out quadrics a certified bound proves missed (core/skip.hpp)
+  // Leave out work a certified bound proves cannot change a word
+  // (core/skip.hpp): with hoist, quadrics a camera ray certainly misses;
+  // always, the roots of a quadric no lane of a vector can win with.
+  bool skip = true;
 };
 
 // What a batch call did, for the bench: ray-quadric tests asked for, how
@@ -56,6 +63,10 @@ struct BatchStats {
   std::uint64_t hoisted = 0;
   std::uint64_t flushed = 0;
   std::uint64_t skipped = 0;  // tests left out by the skip bound (their t_finals[x] is certainly 0)
+  // Tests whose roots (a sqrt, two divisions) were not computed: every lane
+  // of their vector continues (A == 0, disc < 0), has a NaN disc, or cannot
+  // beat its current best (core/skip.hpp, cannot_beat).
+  std::uint64_t beaten = 0;
 };
 
 // One scene, many rays: out[i] = evaluate({out_init, rays[i], num_quads,

@@ -1,7 +1,9 @@
-// quadcheck core: the certified skip bound, a proof before computing that
-// the kernel's float computation takes the `disc < 0` (or `A == 0`)
-// `continue` branch for a ray, so that a batch may leave the quadric out for
-// that ray without changing a word (docs/core-model.md, "Skipping").
+// quadcheck core: the certified skip bounds, proofs that a batch may leave a
+// quadric out for a ray without changing a word (docs/core-model.md,
+// "Skipping"): skip_bound, before computing, that the kernel's float
+// computation takes the `disc < 0` (or `A == 0`) `continue` branch; and
+// cannot_beat (at the end of this file), once A, B and disc are known, that
+// neither root can beat the ray's current nearest t.
 //
 // For one quadric and one ray origin p (a camera image: every ray shares
 // it), the kernel's C is a float c known exactly (computed once by
@@ -57,23 +59,7 @@ struct SkipBound {
   float dsafe = -1;     // the largest |d_k| for which the bound holds; -1: never skip
 };
 
-// The test's products of a direction, once per ray: dx*dx, dy*dy, dz*dz,
-// dx*dy, dx*dz, dy*dz. `Ops` has mul and add (floats, or SIMD lanes).
-template <typename Ops, typename V>
-inline std::array<V, 6> skip_products(const V& dx, const V& dy, const V& dz) {
-  return {Ops::mul(dx, dx), Ops::mul(dy, dy), Ops::mul(dz, dz),
-          Ops::mul(dx, dy), Ops::mul(dx, dz), Ops::mul(dy, dz)};
-}
-
-// The form on those products: ((t0 + t1) + (t2 + t3)) + (t4 + t5), t_k =
-// n_k * dd_k (each term meets at most 5 roundings; the bound allows 7).
-template <typename Ops, typename V>
-inline V skip_form(const std::array<V, 6>& n, const std::array<V, 6>& dd) {
-  const V s01 = Ops::add(Ops::mul(n[0], dd[0]), Ops::mul(n[1], dd[1]));
-  const V s23 = Ops::add(Ops::mul(n[2], dd[2]), Ops::mul(n[3], dd[3]));
-  const V s45 = Ops::add(Ops::mul(n[4], dd[4]), Ops::mul(n[5], dd[5]));
-  return Ops::add(Ops::add(s01, s23), s45);
-}
+#include "quadcheck/core/skip_tests.inc"  // skip_products, skip_form, cannot_beat
 
 namespace skip_detail {
 inline bool finite(double x) { return std::isfinite(x); }
@@ -200,6 +186,26 @@ inline bool skip_certified(const SkipBound& s, const std::array<float, 3>& dir) 
     if (!(std::fabs(x) <= s.dsafe)) return false;
   const auto dd = skip_products<SkipScalarOps>(dir[0], dir[1], dir[2]);
   return skip_form<SkipScalarOps>(s.form, dd) < s.neg_tau;
+}
+
+struct BeatScalarOps {
+  static float mul(float x, float y) { return x * y; }
+  static float sub(float x, float y) { return x - y; }
+  static float abs(float x) { return std::fabs(x); }
+  static float neg(float x) { return -x; }
+  static float flip_sign(float x, float s) { return std::signbit(s) ? -x : x; }
+  static float next_up(float x) { return std::bit_cast<float>(std::bit_cast<std::uint32_t>(x) + 1u); }
+  static float next_down(float x) { return std::bit_cast<float>(std::bit_cast<std::uint32_t>(x) - 1u); }
+  static bool le(float x, float y) { return x <= y; }
+  static bool gt_zero(float x) { return x > 0.0F; }
+  static bool lt_inf(float x) { return x < std::numeric_limits<float>::infinity(); }
+  static bool both(bool x, bool y) { return x && y; }
+};
+
+// For one quadric and lane, in floats: true only if neither of the kernel's
+// roots (from these two_a, B, disc) is below `best` (a positive float).
+inline bool cannot_beat_scalar(float two_a, float b, float disc, float best) {
+  return cannot_beat<BeatScalarOps>(two_a, b, disc, best);
 }
 
 }  // namespace quadcheck::core
