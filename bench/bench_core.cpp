@@ -115,6 +115,15 @@ void BM_Listing50(benchmark::State& state) {
 }
 BENCHMARK(BM_Listing50);
 
+// The shares of the ray-quadric tests the certified bounds left out
+// (core/skip.hpp): `skipped`, before computing (the ray misses); `beaten`,
+// after A, B and disc (the roots were not computed: no lane could win).
+void skip_counters(benchmark::State& state, const qc::BatchStats& st) {
+  const double tests = static_cast<double>(st.tests);
+  state.counters["skipped"] = st.tests ? static_cast<double>(st.skipped) / tests : 0.0;
+  state.counters["beaten"] = st.tests ? static_cast<double>(st.beaten) / tests : 0.0;
+}
+
 void batch50(benchmark::State& state, const char* profile_name, bool hoist, bool ftz_flags = true,
              bool skip = true) {
   const qc::Profile prof = *qc::find_preset(profile_name);
@@ -133,8 +142,7 @@ void batch50(benchmark::State& state, const char* profile_name, bool hoist, bool
   state.counters["hit_frac"] =
       static_cast<double>(hits) / (static_cast<double>(state.iterations()) * static_cast<double>(rays.size()));
   state.counters["hoisted"] = st.tests ? static_cast<double>(st.hoisted) / static_cast<double>(st.tests) : 0.0;
-  // share of the ray-quadric tests the certified bound left out (core/skip.hpp)
-  state.counters["skipped"] = st.tests ? static_cast<double>(st.skipped) / static_cast<double>(st.tests) : 0.0;
+  skip_counters(state, st);
   // share of rays that ran the flushing code (FTZ profiles)
   state.counters["flushed"] = static_cast<double>(st.flushed) /
                               (static_cast<double>(state.iterations()) * static_cast<double>(rays.size()));
@@ -177,9 +185,35 @@ void BM_Batch50Aside(benchmark::State& state) {
   }
   const double tests = static_cast<double>(state.iterations()) * static_cast<double>(rays.size()) * 50;
   state.counters["tests/s"] = benchmark::Counter(tests, benchmark::Counter::kIsRate);
-  state.counters["skipped"] = st.tests ? static_cast<double>(st.skipped) / static_cast<double>(st.tests) : 0.0;
+  skip_counters(state, st);
 }
 BENCHMARK(BM_Batch50Aside)->Arg(1)->Arg(0);
+
+// A scene with depth: every ray of the camera hits a large sphere (quadric
+// 0, t about 2-3) in front of 49 small ones, which it hides; with skipping
+// (range 1) their roots are left out once each lane has its hit (`beaten`),
+// without (0) they are computed.
+void BM_Batch50Hidden(benchmark::State& state) {
+  std::vector<float> coeffs{1, 0, 0, 0, 1, 0, 0, 1, -10, 36};  // centre (0, 0, 10), radius 8
+  for (int k = 0; k < 49; ++k) {
+    const float cx = static_cast<float>((k % 7 - 3) * 2), cy = static_cast<float>((k / 7 - 3) * 2),
+                cz = 30.0F + static_cast<float>(k);
+    for (float w : {1.0F, 0.0F, 0.0F, -cx, 1.0F, 0.0F, -cy, 1.0F, -cz, cx * cx + cy * cy + cz * cz - 1.0F})
+      coeffs.push_back(w);
+  }
+  const auto rays = camera(20, 20);
+  std::vector<qc::Output> out(rays.size());
+  qc::BatchStats st;
+  const qc::BatchOptions opt{true, true, state.range(0) != 0};
+  for (auto _ : state) {
+    qc::evaluate_rays({}, 50, coeffs, rays, qc::Profile{}, out, opt, &st);
+    benchmark::DoNotOptimize(out.data());
+  }
+  const double tests = static_cast<double>(state.iterations()) * static_cast<double>(rays.size()) * 50;
+  state.counters["tests/s"] = benchmark::Counter(tests, benchmark::Counter::kIsRate);
+  skip_counters(state, st);
+}
+BENCHMARK(BM_Batch50Hidden)->Arg(1)->Arg(0);
 
 // Every ray its own call with quadrics of its own: call i gets one of 7
 // seeded scenes (seed 1 + i % 7), so neighbouring calls never share a scene
@@ -261,7 +295,7 @@ void BM_Table1(benchmark::State& state) {
   state.counters["py_s/image"] = row.py_image;
   // board per image / model per image
   state.counters["x_board"] = C(images * row.fpga_image, C::kIsRate);
-  state.counters["skipped"] = st.tests ? static_cast<double>(st.skipped) / static_cast<double>(st.tests) : 0.0;
+  skip_counters(state, st);
   state.SetLabel(std::to_string(row.quads) + " quadrics, " + qc::batch_target() +
                  (opt.skip ? "" : ", no skipping"));
 }

@@ -305,6 +305,9 @@ HWY_INLINE void SharedImpl(const float* scene, const float* chost, const float* 
                                  hn::LoadU(d, ray[4] + r0), hn::LoadU(d, ray[5] + r0));
     VF best = hn::Set(d, kInitialTFinal);
     VI index = hn::Set(di, -1);
+    // Whether every lane has a hit already: only then is cannot_beat tried
+    // (against the initial t_final it is hardly ever true, and it costs).
+    bool all_hit = false;
     // The skip test's products, and the largest |d_k| of the vector (+inf
     // if a lane has a NaN: then no quadric's dsafe admits the vector).
     float dmax = std::numeric_limits<float>::infinity();
@@ -340,11 +343,12 @@ HWY_INLINE void SharedImpl(const float* scene, const float* chost, const float* 
                    hn::Set(d, s[12]), hn::Set(d, s[13]), hn::Set(d, s[14]), hn::Set(d, s[15])};
       const VF c = kHoistC ? hn::Set(d, chost[x]) : hn::Zero(d);
       const Abc abc = Quadratic<kFtz, kHoistC>(q, r, c);
-      if (beat && NoneCanWin(abc, best, all)) {
+      if (all_hit && NoneCanWin(abc, best, all)) {
         beaten += lanes_live;
         continue;
       }
       Scan(Roots<kFtz>(abc, below, above), all, x, best, index);
+      if (beat && !all_hit) all_hit = hn::AllTrue(d, hn::Lt(best, hn::Set(d, kInitialTFinal)));
     }
     hn::StoreU(index, di, idx_out + r0);
     if (hn::AllTrue(di, hn::Lt(index, hn::Zero(di)))) continue;
@@ -392,6 +396,7 @@ HWY_INLINE void StagedImpl(const float* stage, const float* ray, const std::int3
   const VI counts = hn::LoadU(di, nq);
   VF best = hn::Set(d, kInitialTFinal);
   VI index = hn::Set(di, -1);
+  bool all_hit = false;  // as in SharedImpl
   for (int x = 0; x < n; ++x) {
     const float* s = stage + static_cast<std::size_t>(x) * 10 * L;
     Quad q{};
@@ -408,8 +413,9 @@ HWY_INLINE void StagedImpl(const float* stage, const float* ray, const std::int3
     q = Doubled<kFtz>(q);
     const MF valid = hn::RebindMask(d, hn::Lt(hn::Set(di, x), counts));
     const Abc abc = Quadratic<kFtz, false>(q, r, hn::Zero(d));
-    if (beat && NoneCanWin(abc, best, valid)) continue;
+    if (all_hit && NoneCanWin(abc, best, valid)) continue;
     Scan(Roots<kFtz>(abc, below, above), valid, x, best, index);
+    if (beat && !all_hit) all_hit = hn::AllTrue(d, hn::Lt(best, hn::Set(d, kInitialTFinal)));
   }
   hn::StoreU(index, di, idx_out);
   if (hn::AllTrue(di, hn::Lt(index, hn::Zero(di)))) return;
