@@ -133,7 +133,7 @@ void batch50(benchmark::State& state, const char* profile_name, bool hoist, bool
   std::uint64_t hits = 0;
   qc::BatchStats st;
   for (auto _ : state) {
-    qc::evaluate_rays({}, 50, coeffs, rays, prof, out, qc::BatchOptions{hoist, ftz_flags, skip}, &st);
+    qc::evaluate_rays({}, 50, coeffs, rays, prof, out, qc::BatchOptions{hoist, ftz_flags, skip, skip}, &st);
     for (const auto& o : out) hits += o.hit();
     benchmark::DoNotOptimize(out.data());
   }
@@ -178,7 +178,7 @@ void BM_Batch50Aside(benchmark::State& state) {
   const auto rays = camera(20, 20);
   std::vector<qc::Output> out(rays.size());
   qc::BatchStats st;
-  const qc::BatchOptions opt{true, true, state.range(0) != 0};
+  const qc::BatchOptions opt{true, true, state.range(0) != 0, state.range(0) != 0};
   for (auto _ : state) {
     qc::evaluate_rays({}, 50, coeffs, rays, qc::Profile{}, out, opt, &st);
     benchmark::DoNotOptimize(out.data());
@@ -189,22 +189,22 @@ void BM_Batch50Aside(benchmark::State& state) {
 }
 BENCHMARK(BM_Batch50Aside)->Arg(1)->Arg(0);
 
-// A scene with depth: every ray of the camera hits a large sphere (quadric
-// 0, t about 2-3) in front of 49 small ones, which it hides; with skipping
-// (range 1) their roots are left out once each lane has its hit (`beaten`),
-// without (0) they are computed.
+// A scene with depth: every ray of the camera hits a sphere (quadric 0, t
+// about 2-3) in front of 49 larger ones that every ray would also hit
+// (centres 30-78 along z, radii 3/4 of that: near roots at 7.5 and beyond).
+// The miss bound can skip none of them: its test is pure cost here. With
+// the second bound (range(1) = 1) their roots are left out once each lane
+// has its hit (`beaten`). range(0): the miss bound on (1) or off (0).
 void BM_Batch50Hidden(benchmark::State& state) {
   std::vector<float> coeffs{1, 0, 0, 0, 1, 0, 0, 1, -10, 36};  // centre (0, 0, 10), radius 8
   for (int k = 0; k < 49; ++k) {
-    const float cx = static_cast<float>((k % 7 - 3) * 2), cy = static_cast<float>((k / 7 - 3) * 2),
-                cz = 30.0F + static_cast<float>(k);
-    for (float w : {1.0F, 0.0F, 0.0F, -cx, 1.0F, 0.0F, -cy, 1.0F, -cz, cx * cx + cy * cy + cz * cz - 1.0F})
-      coeffs.push_back(w);
+    const float cz = 30.0F + static_cast<float>(k);
+    for (float w : {1.0F, 0.0F, 0.0F, 0.0F, 1.0F, 0.0F, 0.0F, 1.0F, -cz, 0.4375F * cz * cz}) coeffs.push_back(w);
   }
   const auto rays = camera(20, 20);
   std::vector<qc::Output> out(rays.size());
   qc::BatchStats st;
-  const qc::BatchOptions opt{true, true, state.range(0) != 0};
+  const qc::BatchOptions opt{true, true, state.range(0) != 0, state.range(1) != 0};
   for (auto _ : state) {
     qc::evaluate_rays({}, 50, coeffs, rays, qc::Profile{}, out, opt, &st);
     benchmark::DoNotOptimize(out.data());
@@ -213,7 +213,7 @@ void BM_Batch50Hidden(benchmark::State& state) {
   state.counters["tests/s"] = benchmark::Counter(tests, benchmark::Counter::kIsRate);
   skip_counters(state, st);
 }
-BENCHMARK(BM_Batch50Hidden)->Arg(1)->Arg(0);
+BENCHMARK(BM_Batch50Hidden)->ArgsProduct({{1, 0}, {1, 0}});
 
 // Every ray its own call with quadrics of its own: call i gets one of 7
 // seeded scenes (seed 1 + i % 7), so neighbouring calls never share a scene
@@ -259,7 +259,7 @@ constexpr PaperRow kTable1[] = {
 // range(1): 1 with skipping (the default of evaluate_rays), 0 without.
 void BM_Table1(benchmark::State& state) {
   const PaperRow& row = kTable1[state.range(0)];
-  const qc::BatchOptions opt{true, true, state.range(1) != 0};
+  const qc::BatchOptions opt{true, true, state.range(1) != 0, state.range(1) != 0};
   qc::BatchStats st;
   const auto quads = static_cast<std::size_t>(row.quads);
   const auto coeffs = scene(quads, 2);

@@ -164,7 +164,7 @@ int run_eval(const EvalArgs& a) {
       for (const auto& b : block) in.push_back(b.input());
       out.resize(in.size());
       core::BatchOptions opt;
-      opt.skip = !a.no_skip;
+      opt.skip = opt.beat = !a.no_skip;
       core::evaluate_batch(in, *prof, out, a.threads, opt);
       for (std::size_t i = 0; i < block.size(); ++i) {
         r.id = block[i].id;
@@ -222,8 +222,8 @@ void register_eval(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--no-skip", args->no_skip,
                 "Core backend, batch engine: evaluate every quadric for every ray, without the "
-                "certified skipping of quadrics a camera ray certainly misses (core/skip.hpp); the "
-                "result file is the same");
+                "certified skipping of quadrics a camera ray certainly misses and of roots that "
+                "cannot beat a ray's nearest hit (core/skip.hpp); the result file is the same");
   add_shard_flag(cmd, &args->shard,
                   "Evaluate only shard K of N (K/N) of a whole vector set: the vectors at positions p with "
                   "p % N == K - 1, recorded in the header (judge --shard K/N pairs them with the vectors); "

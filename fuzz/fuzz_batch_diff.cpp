@@ -17,6 +17,9 @@
 //    hoisted without skipping (evaluate_batch skips: BatchOptions' default);
 //  * the skip bound itself (core/skip.hpp): for every ray and quadric it
 //    certifies, the kernel takes `A == 0` or `disc < 0`.
+//  * the second bound, cannot_beat (core/skip.hpp): walking each ray's
+//    scan on the kernel's trace, for every quadric it certifies against the
+//    best so far, neither root is below that best.
 // Seeds (corpus/batch_diff/): the kernel_diff seeds, each behind one
 // profile byte (0-7: the five presets and the three kinds of variant).
 #include <cstddef>
@@ -107,6 +110,30 @@ void check_skip_bound(const core::Profile& p, const quadcheck::vectors::Vector& 
   });
 }
 
+// The second bound (core/skip.hpp's cannot_beat) for each ray, on the
+// kernel's own trace: walking the scan, wherever it certifies quadric x
+// against the best so far, neither of x's roots may be below that best.
+void check_cannot_beat(const core::Profile& p, const quadcheck::vectors::Vector& v, const core::KernelInput& call,
+                       const std::vector<core::Ray>& rays) {
+  if (call.num_quads <= 0 || call.num_quads > static_cast<std::int32_t>(core::layout::kMaxQuads)) return;
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    core::KernelInput one = call;
+    one.ray = rays[i];
+    core::Trace tr;
+    (void)core::evaluate(one, p, &tr);
+    float best = core::kInitialTFinal;
+    for (std::int32_t x = 0; x < call.num_quads; ++x) {
+      const core::QuadTrace& t = tr.quads[static_cast<std::size_t>(x)];
+      if (t.branch != core::Branch::kAZero && t.branch != core::Branch::kDiscNegative &&
+          core::cannot_beat_scalar(2.0F * t.A, t.B, t.disc, best) && (t.t0 < best || t.t1 < best))
+        qf::fail(kTarget, "cannot_beat certified quadric " + std::to_string(x) + " for ray " + std::to_string(i) +
+                              " against " + std::to_string(best) + " under " + core::to_spec(p) +
+                              ", but a root is below it\n  vector " + qb::describe(v));
+      if (t.t_final < best && t.t_final != 0) best = t.t_final;  // the scan's update
+    }
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -136,7 +163,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       core::evaluate_batch(run, p, got);
       core::evaluate_rays(call.out_init, call.num_quads, call.coeffs, rays, p, plain, core::BatchOptions{false});
       core::evaluate_rays(call.out_init, call.num_quads, call.coeffs, rays, p, unskipped,
-                          core::BatchOptions{true, true, false});
+                          core::BatchOptions{true, true, false, false});
       for (std::size_t i = 0; i < run.size(); ++i) {
         expect("batch", p, v, i, want[i], got[i]);
         expect("rays, not hoisted", p, v, i, want[i], plain[i]);
@@ -145,6 +172,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   }
   core::force_batch_target(0);
-  for (const auto& p : profiles(extra)) check_skip_bound(p, v, call, rays);
+  for (const auto& p : profiles(extra)) {
+    check_skip_bound(p, v, call, rays);
+    check_cannot_beat(p, v, call, rays);
+  }
   return 0;
 }

@@ -415,7 +415,7 @@ QC_PROP(Skip, ChangesNoWord, 300, ()) {
   std::vector<core::Output> skipped(rays.size()), plain(rays.size());
   core::BatchStats st;
   core::evaluate_rays(k.out_init, k.num_quads, k.coeffs, rays, p, skipped, core::BatchOptions{true, true, true}, &st);
-  core::evaluate_rays(k.out_init, k.num_quads, k.coeffs, rays, p, plain, core::BatchOptions{true, true, false});
+  core::evaluate_rays(k.out_init, k.num_quads, k.coeffs, rays, p, plain, core::BatchOptions{true, true, false, false});
   RC_CLASSIFY(st.skipped > 0, "skipped some");
   RC_CLASSIFY(st.beaten > 0, "roots left out");
   RC_TAG(kind == 0 ? "grazing camera" : kind == 1 ? "generated scene" : kind == 2 ? "stress scene" : "stacked camera");

@@ -620,7 +620,7 @@ void rays_impl(const Words8& out_init, std::int32_t num_quads, std::span<const f
     std::uint64_t counts[2] = {0, 0};  // of the run that stands (the flushing one if it ran)
     const bool flushed = ftz_checked(ftz, opt.ftz_flags, [&](int flush) {
       HWY_DYNAMIC_DISPATCH(batch_simd::Shared)
-      (sc.scene.data(), chost, skipdata, opt.skip ? 1 : 0, static_cast<int>(n), rp, m, live, flush,
+      (sc.scene.data(), chost, skipdata, opt.beat ? 1 : 0, static_cast<int>(n), rp, m, live, flush,
        below_threshold(prof.eps), kEpsilonAsFloat, prof.read == InvSqrtRead::kLp64 ? 1 : 0, prof.beyond,
        sc.index.data() + r0, words, padded, counts);
     }, [&] { return any_subnormal_word(words, padded, sc.index.data() + r0, m); });
@@ -712,7 +712,7 @@ void batch_impl(std::span<const KernelInput> in, const Profile& prof, std::span<
     }
     i = j;
   }
-  if (!staged.empty()) staged_impl(staged, prof, staged_out.data(), opt.skip);
+  if (!staged.empty()) staged_impl(staged, prof, staged_out.data(), opt.beat);
 }
 
 }  // namespace

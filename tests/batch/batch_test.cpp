@@ -134,13 +134,13 @@ TEST(Batch, ThreadsAndHoisting) {
       const bool hoist = mode > 0, skip = mode == 2;
       std::vector<qc::Output> out(rays.size());
       qc::BatchStats st;
-      qc::evaluate_rays(k.out_init, k.num_quads, k.coeffs, rays, prof, out, qc::BatchOptions{hoist, true, skip},
+      qc::evaluate_rays(k.out_init, k.num_quads, k.coeffs, rays, prof, out, qc::BatchOptions{hoist, true, skip, skip},
                         &st);
       EXPECT_EQ(st.tests, rays.size() * static_cast<std::size_t>(k.num_quads));
       EXPECT_EQ(st.hoisted, hoist ? st.tests : 0u);
       // scene-a's camera misses most of its quadrics with most rays: the bound skips some
       if (skip) EXPECT_GT(st.skipped, 0u) << qc::to_spec(prof);
-      else EXPECT_EQ(st.skipped, 0u);
+      else EXPECT_EQ(st.skipped + st.beaten, 0u);
       for (std::size_t i = 0; i < rays.size(); ++i) {
         const qc::Output want = qc::evaluate(qc::KernelInput{k.out_init, rays[i], k.num_quads, k.coeffs}, prof);
         ASSERT_EQ(hex_words(out[i]), hex_words(want)) << qc::to_spec(prof) << " ray " << i << " mode " << mode;
@@ -148,20 +148,21 @@ TEST(Batch, ThreadsAndHoisting) {
     }
 }
 
-// A camera (20x20 rays from the origin) whose every ray hits a large sphere
-// (quadric 0, t about 5) in front of 49 small ones (t above 25): with
-// skipping, each of the 49 is left out for each ray, before computing by the
-// miss bound or after A, B and disc because its roots cannot beat t = 5
-// (BatchStats::beaten); the words equal the scalar model's, and those
-// without skipping, under every profile corner and target. With the large
-// sphere last, the small ones come first and nothing is beaten: the same
-// words again.
+// A camera (20x20 rays from the origin) whose every ray hits a sphere
+// (quadric 0, t about 5) in front of 49 others: 42 larger ones that every
+// ray would also hit (centres 30-71 along z, radii 3/4 of that), which the
+// miss bound cannot skip, and 7 small ones. With skipping, each of the 49 is
+// left out for each ray, before computing by the miss bound or after A, B
+// and disc because its roots cannot beat t = 5 (BatchStats::beaten); the
+// words equal the scalar model's, and those without skipping, under every
+// profile corner and target. With the front sphere last, the others come
+// first and nothing is beaten: the same words again.
 TEST_F(Targets, HiddenQuadricsCannotBeatTheNearestHit) {
   std::vector<float> coeffs{1, 0, 0, 0, 1, 0, 0, 1, -10, 75};  // centre (0, 0, 10), radius 5
   for (int k = 0; k < 49; ++k) {
-    const float cx = static_cast<float>((k % 7 - 3) * 2), cy = static_cast<float>((k / 7 - 3) * 2), cz = 30.0F + static_cast<float>(k);
-    for (float w : {1.0F, 0.0F, 0.0F, -cx, 1.0F, 0.0F, -cy, 1.0F, -cz, cx * cx + cy * cy + cz * cz - 1.0F})
-      coeffs.push_back(w);
+    const float cx = k < 42 ? 0.0F : static_cast<float>((k - 45) * 2), cz = 30.0F + static_cast<float>(k);
+    const float r2 = k < 42 ? 0.5625F * cz * cz : 1.0F;
+    for (float w : {1.0F, 0.0F, 0.0F, -cx, 1.0F, 0.0F, 0.0F, 1.0F, -cz, cx * cx + cz * cz - r2}) coeffs.push_back(w);
   }
   std::vector<float> reversed;
   for (int x = 49; x >= 0; --x)
@@ -179,9 +180,9 @@ TEST_F(Targets, HiddenQuadricsCannotBeatTheNearestHit) {
         std::vector<qc::Output> on(rays.size()), off(rays.size());
         qc::BatchStats st;
         qc::evaluate_rays({}, 50, c, rays, p, on, {}, &st);
-        qc::evaluate_rays({}, 50, c, rays, p, off, qc::BatchOptions{true, true, false});
+        qc::evaluate_rays({}, 50, c, rays, p, off, qc::BatchOptions{true, true, false, false});
         if (order == 0) {
-          EXPECT_GT(st.beaten, 0u) << qc::to_spec(p);
+          EXPECT_GE(st.beaten, rays.size() * 42) << qc::to_spec(p);
           EXPECT_EQ(st.skipped + st.beaten, rear) << qc::to_spec(p) << " target " << qc::batch_target();
         }
         for (std::size_t i = 0; i < rays.size(); ++i) {

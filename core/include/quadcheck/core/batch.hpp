@@ -49,9 +49,11 @@ struct BatchOptions {
   bool hoist = true;     // compute C once per shared origin (camera images)
   bool ftz_flags = true; // FTZ: skip the flushing where the CPU's flags prove no subnormal arose
   // Leave out work a certified bound proves cannot change a word
-  // (core/skip.hpp): with hoist, quadrics a camera ray certainly misses;
-  // always, the roots of a quadric no lane of a vector can win with.
+  // (core/skip.hpp): `skip`, with hoist, quadrics a camera ray certainly
+  // misses; `beat`, the roots of a quadric that no lane of a vector can win
+  // with (every lane continues or cannot beat its current nearest t).
   bool skip = true;
+  bool beat = true;
 };
 
 // What a batch call did, for the bench: ray-quadric tests asked for, how
