@@ -125,7 +125,7 @@ void skip_counters(benchmark::State& state, const qc::BatchStats& st) {
 }
 
 void batch50(benchmark::State& state, const char* profile_name, bool hoist, bool ftz_flags = true,
-             bool skip = true) {
+             bool skip = true, bool beat = true) {
   const qc::Profile prof = *qc::find_preset(profile_name);
   const auto coeffs = scene(50, 1);
   const auto rays = camera(20, 20);
@@ -133,7 +133,7 @@ void batch50(benchmark::State& state, const char* profile_name, bool hoist, bool
   std::uint64_t hits = 0;
   qc::BatchStats st;
   for (auto _ : state) {
-    qc::evaluate_rays({}, 50, coeffs, rays, prof, out, qc::BatchOptions{hoist, ftz_flags, skip, skip}, &st);
+    qc::evaluate_rays({}, 50, coeffs, rays, prof, out, qc::BatchOptions{hoist, ftz_flags, skip, skip && beat}, &st);
     for (const auto& o : out) hits += o.hit();
     benchmark::DoNotOptimize(out.data());
   }
@@ -158,6 +158,12 @@ void BM_Batch50NoSkip(benchmark::State& state, const char* profile_name) {
 }
 BENCHMARK_CAPTURE(BM_Batch50NoSkip, intended, "intended");
 BENCHMARK_CAPTURE(BM_Batch50NoSkip, hw_ftz, "hw-ftz");
+// The miss bound without the second one: the cost of cannot_beat on a
+// sparse scene is BM_Batch50 against this.
+void BM_Batch50NoBeat(benchmark::State& state, const char* profile_name) {
+  batch50(state, profile_name, true, true, true, false);
+}
+BENCHMARK_CAPTURE(BM_Batch50NoBeat, intended, "intended");
 void BM_Batch50NoHoist(benchmark::State& state, const char* profile_name) { batch50(state, profile_name, false); }
 BENCHMARK_CAPTURE(BM_Batch50NoHoist, intended, "intended");
 BENCHMARK_CAPTURE(BM_Batch50NoHoist, hw_ftz, "hw-ftz");

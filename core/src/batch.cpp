@@ -306,8 +306,11 @@ HWY_INLINE void SharedImpl(const float* scene, const float* chost, const float* 
     VF best = hn::Set(d, kInitialTFinal);
     VI index = hn::Set(di, -1);
     // Whether every lane has a hit already: only then is cannot_beat tried
-    // (against the initial t_final it is hardly ever true, and it costs).
+    // (against the initial t_final it is hardly ever true, and it costs);
+    // asked after every 4th quadric computed (asking costs too: 5% on a
+    // sparse scene after each one).
     bool all_hit = false;
+    unsigned computed = 0;
     // The skip test's products, and the largest |d_k| of the vector (+inf
     // if a lane has a NaN: then no quadric's dsafe admits the vector).
     float dmax = std::numeric_limits<float>::infinity();
@@ -348,7 +351,8 @@ HWY_INLINE void SharedImpl(const float* scene, const float* chost, const float* 
         continue;
       }
       Scan(Roots<kFtz>(abc, below, above), all, x, best, index);
-      if (beat && !all_hit) all_hit = hn::AllTrue(d, hn::Lt(best, hn::Set(d, kInitialTFinal)));
+      if (beat && !all_hit && (++computed & 3) == 1)
+        all_hit = hn::AllTrue(d, hn::Lt(best, hn::Set(d, kInitialTFinal)));
     }
     hn::StoreU(index, di, idx_out + r0);
     if (hn::AllTrue(di, hn::Lt(index, hn::Zero(di)))) continue;
@@ -397,6 +401,7 @@ HWY_INLINE void StagedImpl(const float* stage, const float* ray, const std::int3
   VF best = hn::Set(d, kInitialTFinal);
   VI index = hn::Set(di, -1);
   bool all_hit = false;  // as in SharedImpl
+  unsigned computed = 0;
   for (int x = 0; x < n; ++x) {
     const float* s = stage + static_cast<std::size_t>(x) * 10 * L;
     Quad q{};
@@ -415,7 +420,8 @@ HWY_INLINE void StagedImpl(const float* stage, const float* ray, const std::int3
     const Abc abc = Quadratic<kFtz, false>(q, r, hn::Zero(d));
     if (all_hit && NoneCanWin(abc, best, valid)) continue;
     Scan(Roots<kFtz>(abc, below, above), valid, x, best, index);
-    if (beat && !all_hit) all_hit = hn::AllTrue(d, hn::Lt(best, hn::Set(d, kInitialTFinal)));
+    if (beat && !all_hit && (++computed & 3) == 1)
+      all_hit = hn::AllTrue(d, hn::Lt(best, hn::Set(d, kInitialTFinal)));
   }
   hn::StoreU(index, di, idx_out);
   if (hn::AllTrue(di, hn::Lt(index, hn::Zero(di)))) return;
