@@ -29,3 +29,9 @@ target_link_libraries(bench_variants PRIVATE quadcheck::variants benchmark::benc
 # (scripts/test.sh builds them with clang).
 add_custom_target(quadcheck_benches)
 add_dependencies(quadcheck_benches bench_core bench_oracle bench_variants)
+
+# scripts/bench-min.sh (least and median of rows run round-robin) on bench_core.
+add_test(NAME bench_min_script
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_min_test.sh ${PROJECT_SOURCE_DIR}/scripts/bench-min.sh
+                 $<TARGET_FILE:bench_core>)
+set_tests_properties(bench_min_script PROPERTIES LABELS unit TIMEOUT 120)
