@@ -533,13 +533,15 @@ NanRel nan_relation(std::uint32_t in, std::uint32_t estimate, std::uint32_t out)
   return NanRel::kOther;
 }
 
-void note_nan(NanCell& n, std::uint32_t in, std::uint32_t out) {
+// `count` inputs from `in` up (ascending), the first giving `out`.
+void note_nan_run(NanCell& n, std::uint32_t in, std::uint32_t out, std::uint64_t count) {
   if (n.count == 0 || in < n.example_input) {
     n.example_input = in;
     n.example_output = out;
   }
-  ++n.count;
+  n.count += count;
 }
+void note_nan(NanCell& n, std::uint32_t in, std::uint32_t out) { note_nan_run(n, in, out, 1); }
 
 // Variant v: sub = v >> 1 (0 ieee, 1 ftz), top = v & 1 (the lp64 beyond word).
 template <int V>
@@ -801,6 +803,46 @@ struct Worker {
     return true;
   }
 
+  // A row of NaN inputs (biased exponent 255, mantissas m_lo.. m_lo+n-1, all
+  // nonzero), every variant: what evaluating the model and note<V> input by
+  // input would do, done once per variant. It rests on a fact of the model,
+  // checked on all 2^24 NaN encodings by the unit test
+  // InvSqrtNan.NanInputsGiveTheQuietInputOrTheCanonicalNan: for a NaN x,
+  // calcInvSqRoot's estimate y0 is never a NaN (its exponent field is not
+  // all ones), so each of the Newton step's operations has exactly one NaN
+  // operand, the one carried from x * 0.5: every variant returns x quieted
+  // (x | quiet bit) under the x86 rule and the canonical NaN under the
+  // canonical one. So each input is in the NaN output class with the
+  // relation "quiet input" (and "canonical" for the canonical rule); the
+  // outputs x | quiet increase with x within a row (a row never spans the
+  // quiet bit), so the row's first input has the least and its last the
+  // greatest; and the even and odd variants give the same NaN. The row that
+  // holds 0x7FC00000, whose canonical result is its own quieted self, and
+  // rows of two input classes go the long way (false, nothing done).
+  bool nan_row(std::uint32_t base, std::uint32_t m_lo, std::uint32_t n) {
+    const std::uint32_t u0 = base | m_lo, u1 = base | (m_lo + n - 1);
+    if (((base >> 23) & 0xFFu) != 255 || m_lo == 0) return false;
+    if (u0 <= core::kCanonicalNan && core::kCanonicalNan <= u1) return false;
+    const InClass ci = classify_input(u0);
+    if (classify_input(u1) != ci) return false;
+    const int c = static_cast<int>(ci), o = static_cast<int>(OutClass::kNan);
+    for (VariantAcc& a : var) {
+      Cell& cell = a.cells[c][o];
+      cell.count += n;
+      cell.first_input = std::min(cell.first_input, u0);
+      cell.last_input = std::max(cell.last_input, u1);
+      offer_extremes(a, c, o, out_key(u0 | kQuiet, true), u0 | kQuiet, u0);
+      offer_extremes(a, c, o, out_key(u1 | kQuiet, true), u1 | kQuiet, u1);
+      note_nan_run(a.nan[0][c][static_cast<int>(NanRel::kQuietInput)], u0, u0 | kQuiet, n);
+      note_nan_run(a.nan[1][c][static_cast<int>(NanRel::kCanonical)], u0, core::kCanonicalNan, n);
+    }
+    for (NegationCheck& ng : neg) {
+      ng.both_nan += n;
+      ng.same_nan += n;
+    }
+    return true;
+  }
+
   template <int V>
   void account(std::uint32_t base, std::uint32_t m_lo, std::uint32_t n, bool pos_finite, bool pos_normal) {
     const std::uint32_t* y = ys[V].data();
@@ -918,6 +960,9 @@ struct Worker {
       }
       if (i < n) inputs[static_cast<int>(classify_input(base | (m_lo + i)))] += n - i;
     }
+    // NaN inputs, with the SIMD passes only (--scalar keeps the long way, so
+    // that tests/invsqrt's SIMD-against-scalar comparison checks this).
+    if (simd && nan_row(base, m_lo, n)) return;
     if (simd) {
       // Positive x with biased exponent 2..254: x, x*0.5 >= 2^-126 and the
       // estimate y0 are normal, (x*0.5)*y0 ~ sqrt(x)/2, t2 ~ 0.5, 1.5 - t2 ~ 1

@@ -147,6 +147,24 @@ TEST(InvSqrtSampled, OddIsNegatedEvenAndInt32IsLp64BySign) {
   }
 }
 
+// The fact `quadcheck invsqrt` accounts NaN rows by (Worker::nan_row), on
+// every NaN encoding (2^24) under the six profiles: x86 NaN rule, the input
+// quieted; canonical rule, the canonical NaN.
+TEST(InvSqrtNan, NanInputsGiveTheQuietInputOrTheCanonicalNan) {
+  std::uint64_t checked = 0;
+  for (const iv::ProfileId& p : all_profiles())
+    for (std::uint32_t sign : {0u, core::kSignBit})
+      for (std::uint32_t m = 1; m <= 0x007FFFFFu; ++m) {
+        const std::uint32_t x = sign | 0x7F800000u | m;
+        const std::uint32_t y = run(p, x), yc = run(p, x, NanMode::kCanonical);
+        if (y != (x | core::kQuietBit) || yc != core::kCanonicalNan)
+          FAIL() << "input " << std::hex << x << ": " << y << " (x86) " << yc << " (canonical), profile "
+                 << static_cast<int>(p.read) << "/" << static_cast<int>(p.sub);
+        ++checked;
+      }
+  EXPECT_EQ(checked, 6u * 2u * 0x007FFFFFu);
+}
+
 TEST(InvSqrtSampled, FtzSubnormalInputs) {
   // Under sub=ftz, n * 0.5 of a subnormal n is flushed to zero, so t1 = t2 = 0,
   // f = 1.5 and y = y0 * 1.5 (y0 the estimate, a normal around 1.3e19).
