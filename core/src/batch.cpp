@@ -82,6 +82,10 @@ struct VOps {
   static HWY_INLINE VF mul(VF a, VF b) { return flush(hn::Mul(a, b)); }
   static HWY_INLINE VF div(VF a, VF b) { return flush(hn::Div(a, b)); }
   static HWY_INLINE VF sqrt(VF a) { return flush(hn::Sqrt(a)); }
+  static HWY_INLINE VF neg(VF a) { return hn::Neg(a); }
+  // the listing's literals and converted ints (normal: nothing to flush)
+  static HWY_INLINE VF constant(float c) { return hn::Set(DF(), c); }
+  static HWY_INLINE VF from_int(int v) { return hn::Set(DF(), static_cast<float>(v)); }
 };
 
 // core/skip.hpp's tests on lanes: skip_tests.inc, compiled for this target
@@ -111,36 +115,19 @@ struct LaneOps {
 };
 using SkipDir = std::array<VF, 6>;
 
-// One quadric's coefficients (already loaded, i.e. flushed under FTZ) and
-// the doubled ones the listing forms (2*b, 2*c, 2*d, 2*f, 2*g, 2*i).
-struct Quad {
-  VF a, b, c, d, e, f, g, h, i, j;
-  VF tb, tc, td, tf, tg, ti;
-};
-// One ray per lane (loaded) and its three ray-only sums of the B term.
-struct RayV {
-  VF px, py, pz, dx, dy, dz;
-  VF rxy, rxz, ryz;  // px*dy + dx*py, px*dz + dx*pz, py*dz + dy*pz
-};
+// kernel.hpp's A, B, C and disc, compiled for this target (core/quadratic.inc).
+#include "quadcheck/core/quadratic.inc"
+
+// One quadric's terms (core::QuadTerms: the ten coefficients, already
+// loaded, i.e. flushed under FTZ, and the doubled ones) and one ray per lane
+// (core::RayTerms: loaded, with its three cross sums of B), for
+// core::quadratic_a, _b and _c on lanes.
+using Quad = QuadTerms<VF>;
+using RayV = RayTerms<VF>;
 
 template <bool kFtz>
 HWY_INLINE RayV MakeRay(VF px, VF py, VF pz, VF dx, VF dy, VF dz) {
-  using O = VOps<kFtz>;
-  return RayV{px, py, pz, dx, dy, dz, O::add(O::mul(px, dy), O::mul(dx, py)),
-              O::add(O::mul(px, dz), O::mul(dx, pz)), O::add(O::mul(py, dz), O::mul(dy, pz))};
-}
-
-template <bool kFtz>
-HWY_INLINE Quad Doubled(Quad q) {
-  const VF two = hn::Set(DF(), 2.0F);
-  // 2 times a loaded (flushed) coefficient is never subnormal: no flush.
-  q.tb = hn::Mul(two, q.b);
-  q.tc = hn::Mul(two, q.c);
-  q.td = hn::Mul(two, q.d);
-  q.tf = hn::Mul(two, q.f);
-  q.tg = hn::Mul(two, q.g);
-  q.ti = hn::Mul(two, q.i);
-  return q;
+  return ray_terms<VOps<kFtz>>(std::array<VF, 3>{px, py, pz}, std::array<VF, 3>{dx, dy, dz});
 }
 
 // A quadric's A, B and disc for each lane (core::quadratic, then
@@ -152,55 +139,17 @@ struct Abc {
   MF skip;  // A == 0 or disc < 0: t_finals[x] = 0
 };
 template <bool kFtz, bool kHoistC>
-HWY_INLINE Abc Quadratic(const Quad& q, const RayV& r, VF c_given) {
+HWY_INLINE Abc AbcOf(const Quad& q, const RayV& r, VF c_given) {
   using O = VOps<kFtz>;
   const DF d;
-  const VF two = hn::Set(d, 2.0F), four = hn::Set(d, 4.0F), zero = hn::Zero(d);
-  const VF apx = O::mul(q.a, r.px), epy = O::mul(q.e, r.py), hpz = O::mul(q.h, r.pz);
-
-  VF A = O::mul(O::mul(q.a, r.dx), r.dx);
-  A = O::add(A, O::mul(O::mul(q.tb, r.dx), r.dy));
-  A = O::add(A, O::mul(O::mul(q.tc, r.dx), r.dz));
-  A = O::add(A, O::mul(O::mul(q.e, r.dy), r.dy));
-  A = O::add(A, O::mul(O::mul(q.tf, r.dy), r.dz));
-  A = O::add(A, O::mul(O::mul(q.h, r.dz), r.dz));
-
-  VF s = O::mul(apx, r.dx);
-  s = O::add(s, O::mul(q.b, r.rxy));
-  s = O::add(s, O::mul(q.c, r.rxz));
-  s = O::add(s, O::mul(q.d, r.dx));
-  s = O::add(s, O::mul(epy, r.dy));
-  s = O::add(s, O::mul(q.f, r.ryz));
-  s = O::add(s, O::mul(q.g, r.dy));
-  s = O::add(s, O::mul(hpz, r.dz));
-  s = O::add(s, O::mul(q.i, r.dz));
-  // 2*s, 2*A, 4*A of a flushed value (0, normal, inf or NaN) and the sqrt of
-  // a flushed disc are never subnormal: their flush would change nothing.
-  const VF B = hn::Mul(two, s);
-
-  VF C;
-  if constexpr (kHoistC) {
-    C = c_given;
-  } else {
-    C = O::mul(apx, r.px);
-    C = O::add(C, O::mul(O::mul(q.tb, r.px), r.py));
-    C = O::add(C, O::mul(O::mul(q.tc, r.px), r.pz));
-    C = O::add(C, O::mul(q.td, r.px));
-    C = O::add(C, O::mul(epy, r.py));
-    C = O::add(C, O::mul(O::mul(q.tf, r.py), r.pz));
-    C = O::add(C, O::mul(q.tg, r.py));
-    C = O::add(C, O::mul(hpz, r.pz));
-    C = O::add(C, O::mul(q.ti, r.pz));
-    C = O::add(C, q.j);
-  }
-
-  const MF a_zero = hn::Eq(A, zero);
-  const VF disc = O::sub(O::mul(B, B), O::mul(hn::Mul(four, A), C));
+  const Quadratic<VF> abc{quadratic_a<O>(q, r.d), quadratic_b<O>(q, r), kHoistC ? c_given : quadratic_c<O>(q, r.p)};
+  const VF disc = discriminant<O>(abc);
+  const MF a_zero = hn::Eq(abc.A, hn::Zero(d));
   // 2*A is 0 only where A == 0, a lane skipped anyway: divide by 1 there, so
   // that no lane divides by zero (the scalar targets divide with C's `/`,
   // which the sanitizer build traps on zero).
-  const VF two_a = hn::IfThenElse(a_zero, hn::Set(d, 1.0F), hn::Mul(two, A));
-  return Abc{two_a, B, disc, hn::Or(a_zero, hn::Lt(disc, zero))};
+  const VF two_a = hn::IfThenElse(a_zero, hn::Set(d, 1.0F), hn::Mul(hn::Set(d, 2.0F), abc.A));
+  return Abc{two_a, abc.B, disc, hn::Or(a_zero, hn::Lt(disc, hn::Zero(d)))};
 }
 
 // t_finals[x] for each lane from its A, B and disc: core::roots and the
@@ -251,9 +200,9 @@ HWY_INLINE void Hit(VF t, const RayV& r, const VF* w, int lp64, std::uint32_t be
   using O = VOps<kFtz>;
   const DF d;
   const hn::RebindToUnsigned<DF> du;
-  const VF pox = O::add(r.px, O::mul(t, r.dx));
-  const VF poy = O::add(r.py, O::mul(t, r.dy));
-  const VF poz = O::add(r.pz, O::mul(t, r.dz));
+  const VF pox = O::add(r.p[0], O::mul(t, r.d[0]));
+  const VF poy = O::add(r.p[1], O::mul(t, r.d[1]));
+  const VF poz = O::add(r.p[2], O::mul(t, r.d[2]));
   VF n[3];
   for (std::size_t row = 0; row < 3; ++row) {
     const auto& m = layout::kGradientRows[row];
@@ -316,10 +265,11 @@ HWY_INLINE void SharedImpl(const float* scene, const float* chost, const float* 
     float dmax = std::numeric_limits<float>::infinity();
     SkipDir dd{};
     if (kHoistC && skip) {
-      dd = skip_products<LaneOps>(r.dx, r.dy, r.dz);
-      const MF num = hn::And(hn::Eq(r.dx, r.dx), hn::And(hn::Eq(r.dy, r.dy), hn::Eq(r.dz, r.dz)));
+      const VF dx = r.d[0], dy = r.d[1], dz = r.d[2];
+      dd = skip_products<LaneOps>(dx, dy, dz);
+      const MF num = hn::And(hn::Eq(dx, dx), hn::And(hn::Eq(dy, dy), hn::Eq(dz, dz)));
       if (hn::AllTrue(d, num))
-        dmax = hn::GetLane(hn::MaxOfLanes(d, hn::Max(hn::Abs(r.dx), hn::Max(hn::Abs(r.dy), hn::Abs(r.dz)))));
+        dmax = hn::GetLane(hn::MaxOfLanes(d, hn::Max(hn::Abs(dx), hn::Max(hn::Abs(dy), hn::Abs(dz)))));
     }
     const std::uint64_t lanes_live = r0 < live ? std::min(L, live - r0) : 0;
     // First the test for every quadric, without a branch (n <= 50 < 64
@@ -340,12 +290,13 @@ HWY_INLINE void SharedImpl(const float* scene, const float* chost, const float* 
     for (; todo != 0; todo &= todo - 1) {
       const int x = static_cast<int>(hwy::Num0BitsBelowLS1Bit_Nonzero64(todo));
       const float* s = scene + static_cast<std::size_t>(x) * 16;
-      const Quad q{hn::Set(d, s[0]),  hn::Set(d, s[1]),  hn::Set(d, s[2]),  hn::Set(d, s[3]),
-                   hn::Set(d, s[4]),  hn::Set(d, s[5]),  hn::Set(d, s[6]),  hn::Set(d, s[7]),
-                   hn::Set(d, s[8]),  hn::Set(d, s[9]),  hn::Set(d, s[10]), hn::Set(d, s[11]),
-                   hn::Set(d, s[12]), hn::Set(d, s[13]), hn::Set(d, s[14]), hn::Set(d, s[15])};
+      Quad q;
+      for (std::size_t k = 0; k < layout::kCoeffsPerQuad; ++k) q.k[k] = q.twice[k] = hn::Set(d, s[k]);
+      std::size_t slot = layout::kCoeffsPerQuad;  // s[10..15]: 2b 2c 2d 2f 2g 2i
+      for (std::size_t k : {layout::kB, layout::kC, layout::kD, layout::kF, layout::kG, layout::kI})
+        q.twice[k] = hn::Set(d, s[slot++]);
       const VF c = kHoistC ? hn::Set(d, chost[x]) : hn::Zero(d);
-      const Abc abc = Quadratic<kFtz, kHoistC>(q, r, c);
+      const Abc abc = AbcOf<kFtz, kHoistC>(q, r, c);
       if (all_hit && NoneCanWin(abc, best, all)) {
         beaten += lanes_live;
         continue;
@@ -404,20 +355,11 @@ HWY_INLINE void StagedImpl(const float* stage, const float* ray, const std::int3
   unsigned computed = 0;
   for (int x = 0; x < n; ++x) {
     const float* s = stage + static_cast<std::size_t>(x) * 10 * L;
-    Quad q{};
-    q.a = hn::LoadU(d, s);
-    q.b = hn::LoadU(d, s + L);
-    q.c = hn::LoadU(d, s + 2 * L);
-    q.d = hn::LoadU(d, s + 3 * L);
-    q.e = hn::LoadU(d, s + 4 * L);
-    q.f = hn::LoadU(d, s + 5 * L);
-    q.g = hn::LoadU(d, s + 6 * L);
-    q.h = hn::LoadU(d, s + 7 * L);
-    q.i = hn::LoadU(d, s + 8 * L);
-    q.j = hn::LoadU(d, s + 9 * L);
-    q = Doubled<kFtz>(q);
+    std::array<VF, layout::kCoeffsPerQuad> k;
+    for (std::size_t j = 0; j < layout::kCoeffsPerQuad; ++j) k[j] = hn::LoadU(d, s + j * L);
+    const Quad q = quad_terms<VOps<kFtz>>(k);
     const MF valid = hn::RebindMask(d, hn::Lt(hn::Set(di, x), counts));
-    const Abc abc = Quadratic<kFtz, false>(q, r, hn::Zero(d));
+    const Abc abc = AbcOf<kFtz, false>(q, r, hn::Zero(d));
     if (all_hit && NoneCanWin(abc, best, valid)) continue;
     Scan(Roots<kFtz>(abc, below, above), valid, x, best, index);
     if (beat && !all_hit && (++computed & 3) == 1)
@@ -587,13 +529,15 @@ void rays_impl(const Words8& out_init, std::int32_t num_quads, std::span<const f
         sc.ray[k][i] = A::load(k < 3 ? r.origin[k] : r.direction[k - 3]);
       }
     }
-    const float two = A::from_int(2);
     for (std::size_t x = 0; x < n; ++x) {
       const float* q = coeffs.data() + x * layout::kCoeffsPerQuad;
       float* s = sc.scene.data() + x * kSceneStride;
-      for (std::size_t k = 0; k < layout::kCoeffsPerQuad; ++k) s[k] = A::load(q[k]);
-      const std::size_t doubled[6] = {layout::kB, layout::kC, layout::kD, layout::kF, layout::kG, layout::kI};
-      for (std::size_t k = 0; k < 6; ++k) s[10 + k] = A::mul(two, s[doubled[k]]);
+      std::array<float, layout::kCoeffsPerQuad> loaded;
+      for (std::size_t k = 0; k < layout::kCoeffsPerQuad; ++k) s[k] = loaded[k] = A::load(q[k]);
+      const QuadTerms<float> t = quad_terms<A>(loaded);
+      float* doubled = s + layout::kCoeffsPerQuad;  // s[10..15]
+      for (std::size_t k : {layout::kB, layout::kC, layout::kD, layout::kF, layout::kG, layout::kI})
+        *doubled++ = t.twice[k];
       if (hoist) sc.chost[x] = quadratic<A>(q, rays[0]).C;
       if (skip) {
         const SkipBound b = skip_bound(s, {sc.ray[0][0], sc.ray[1][0], sc.ray[2][0]}, sc.chost[x]);

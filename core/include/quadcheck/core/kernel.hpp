@@ -138,16 +138,6 @@ inline auto above_epsilon(const V& t, EpsCompare eps) {  // `t > 0.0008`
 
 // ---- One quadric: the body of the first loop -------------------------------
 
-template <typename V>
-struct Quadratic {
-  V A, B, C;
-};
-
-// A, B and C of the listing, operation for operation. `Ops` supplies the
-// arithmetic: load(W) for a buffer word, constant(float) for a literal of
-// the listing, add and mul; its values may be floats (the model), any type
-// that carries a float with more (the error bounds replay this very code, so
-// the evaluation order exists once), or terms (solver/).
 // The ten coefficients of one quadric as `Ops` values (a..j, layout order).
 template <typename Ops, typename W>
 inline auto load_quadric(const W* q) {
@@ -157,70 +147,14 @@ inline auto load_quadric(const W* q) {
   return k;
 }
 
-// A = (a*dx*dx) + (2*b*dx*dy) + (2*c*dx*dz) + (e*dy*dy) + (2*f*dy*dz) + (h*dz*dz):
-// the direction's terms only (kernel variants that hoist B and C use it alone).
-template <typename Ops, typename V>
-inline V quadratic_a(const std::array<V, layout::kCoeffsPerQuad>& k, const std::array<V, 3>& d) {
-  using namespace layout;
-  const V two = Ops::constant(2.0F);  // the int 2, converted
-  auto mul3 = [](const V& x, const V& y, const V& z) { return Ops::mul(Ops::mul(x, y), z); };
-  const V &dx = d[0], &dy = d[1], &dz = d[2];
-  V Aq = mul3(k[kA], dx, dx);
-  Aq = Ops::add(Aq, mul3(Ops::mul(two, k[kB]), dx, dy));
-  Aq = Ops::add(Aq, mul3(Ops::mul(two, k[kC]), dx, dz));
-  Aq = Ops::add(Aq, mul3(k[kE], dy, dy));
-  Aq = Ops::add(Aq, mul3(Ops::mul(two, k[kF]), dy, dz));
-  Aq = Ops::add(Aq, mul3(k[kH], dz, dz));
-  return Aq;
-}
-
-// B = 2 * ((a*px*dx) + (b*(px*dy + dx*py)) + (c*(px*dz + dx*pz)) + (d*dx)
-//        + (e*py*dy) + (f*(py*dz + dy*pz)) + (g*dy) + (h*pz*dz) + (i*dz))
-template <typename Ops, typename V>
-inline V quadratic_b(const std::array<V, layout::kCoeffsPerQuad>& k, const std::array<V, 3>& p,
-                     const std::array<V, 3>& d) {
-  using namespace layout;
-  const V two = Ops::constant(2.0F);
-  auto mul3 = [](const V& x, const V& y, const V& z) { return Ops::mul(Ops::mul(x, y), z); };
-  const V &px = p[0], &py = p[1], &pz = p[2], &dx = d[0], &dy = d[1], &dz = d[2];
-  V s = mul3(k[kA], px, dx);
-  s = Ops::add(s, Ops::mul(k[kB], Ops::add(Ops::mul(px, dy), Ops::mul(dx, py))));
-  s = Ops::add(s, Ops::mul(k[kC], Ops::add(Ops::mul(px, dz), Ops::mul(dx, pz))));
-  s = Ops::add(s, Ops::mul(k[kD], dx));
-  s = Ops::add(s, mul3(k[kE], py, dy));
-  s = Ops::add(s, Ops::mul(k[kF], Ops::add(Ops::mul(py, dz), Ops::mul(dy, pz))));
-  s = Ops::add(s, Ops::mul(k[kG], dy));
-  s = Ops::add(s, mul3(k[kH], pz, dz));
-  s = Ops::add(s, Ops::mul(k[kI], dz));
-  return Ops::mul(two, s);
-}
-
-// C = (a*px*px) + (2*b*px*py) + (2*c*px*pz) + (2*d*px) + (e*py*py)
-//   + (2*f*py*pz) + (2*g*py) + (h*pz*pz) + (2*i*pz) + (j): the origin's terms only.
-template <typename Ops, typename V>
-inline V quadratic_c(const std::array<V, layout::kCoeffsPerQuad>& k, const std::array<V, 3>& p) {
-  using namespace layout;
-  const V two = Ops::constant(2.0F);
-  auto mul3 = [](const V& x, const V& y, const V& z) { return Ops::mul(Ops::mul(x, y), z); };
-  const V &px = p[0], &py = p[1], &pz = p[2];
-  V Cq = mul3(k[kA], px, px);
-  Cq = Ops::add(Cq, mul3(Ops::mul(two, k[kB]), px, py));
-  Cq = Ops::add(Cq, mul3(Ops::mul(two, k[kC]), px, pz));
-  Cq = Ops::add(Cq, Ops::mul(Ops::mul(two, k[kD]), px));
-  Cq = Ops::add(Cq, mul3(k[kE], py, py));
-  Cq = Ops::add(Cq, mul3(Ops::mul(two, k[kF]), py, pz));
-  Cq = Ops::add(Cq, Ops::mul(Ops::mul(two, k[kG]), py));
-  Cq = Ops::add(Cq, mul3(k[kH], pz, pz));
-  Cq = Ops::add(Cq, Ops::mul(Ops::mul(two, k[kI]), pz));
-  Cq = Ops::add(Cq, k[kJ]);
-  return Cq;
-}
+#include "quadcheck/core/quadratic.inc"  // QuadTerms, RayTerms, quadratic_a, _b, _c, discriminant
 
 // A, B and C of the listing, operation for operation. `Ops` supplies the
 // arithmetic: load(W) for a buffer word, constant(float) for a literal of
 // the listing, add and mul; its values may be floats (the model), any type
-// that carries a float with more (the error bounds replay this very code, so
-// the evaluation order exists once), or terms (solver/).
+// that carries a float with more (the error bounds replay this very code),
+// terms (solver/) or SIMD lanes (core/src/batch.cpp), so the evaluation
+// order exists once.
 template <typename Ops, typename W>
 inline auto quadratic(const W* q, const BasicRay<W>& ray) {
   using V = decltype(Ops::load(ray.origin[0]));
@@ -228,14 +162,7 @@ inline auto quadratic(const W* q, const BasicRay<W>& ray) {
   const std::array<V, 3> d{Ops::load(ray.direction[0]), Ops::load(ray.direction[1]),
                            Ops::load(ray.direction[2])};
   const auto k = load_quadric<Ops>(q);
-  return Quadratic<V>{quadratic_a<Ops>(k, d), quadratic_b<Ops>(k, p, d), quadratic_c<Ops>(k, p)};
-}
-
-// disc = (B * B) - (4 * A * C)
-template <typename Ops, typename V>
-inline V discriminant(const Quadratic<V>& abc) {
-  const V four = Ops::from_int(4);
-  return Ops::sub(Ops::mul(abc.B, abc.B), Ops::mul(Ops::mul(four, abc.A), abc.C));
+  return Quadratic<V>{quadratic_a<Ops>(k, d), quadratic_b<Ops>(k, ray_terms<Ops>(p, d)), quadratic_c<Ops>(k, p)};
 }
 
 // t0 = (-B - ds) / (2*A); t1 = (-B + ds) / (2*A), -B a sign flip.
