@@ -6,20 +6,26 @@ list(FILTER QUADCHECK_ORACLE_SOURCES EXCLUDE REGEX "/invsqrt_check\\.cpp$")
 add_library(quadcheck_oracle STATIC ${QUADCHECK_ORACLE_SOURCES})
 add_library(quadcheck::oracle ALIAS quadcheck_oracle)
 target_include_directories(quadcheck_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# src/stage1_simd.cpp: the filter's stage 1 on SIMD lanes (Highway, runtime
+# dispatch), which includes itself once per target by the path
+# "src/stage1_simd.cpp" from this directory; the targets of core_batch.
+find_package(hwy 1.0 CONFIG REQUIRED)
+target_include_directories(quadcheck_oracle PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/stage1_simd.cpp PROPERTIES
+                            COMPILE_DEFINITIONS "HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_SSE4)")
 
 find_path(QUADCHECK_MPFR_INCLUDE mpfr.h REQUIRED)
 find_library(QUADCHECK_MPFR_LIB mpfr REQUIRED)
 find_library(QUADCHECK_GMP_LIB gmp REQUIRED)
 target_include_directories(quadcheck_oracle SYSTEM PRIVATE ${QUADCHECK_MPFR_INCLUDE})
 target_link_libraries(quadcheck_oracle PUBLIC quadcheck::core quadcheck::vectors
-                      PRIVATE Boost::headers ${QUADCHECK_MPFR_LIB} ${QUADCHECK_GMP_LIB} quadcheck_warnings)
+                      PRIVATE hwy::hwy Boost::headers ${QUADCHECK_MPFR_LIB} ${QUADCHECK_GMP_LIB} quadcheck_warnings)
 
 # quadcheck::oracle_invsqrt - the exhaustive inverse-sqrt check
 # (invsqrt_check.hpp), a library of its own: only `quadcheck invsqrt` and its
 # tests need it and its Highway SIMD kernels (hwy, runtime dispatch). The
 # file includes itself once per SIMD target (Highway's foreach_target.h), by
 # the path "src/invsqrt_check.cpp" from this directory.
-find_package(hwy 1.0 CONFIG REQUIRED)
 add_library(quadcheck_oracle_invsqrt STATIC ${CMAKE_CURRENT_SOURCE_DIR}/src/invsqrt_check.cpp)
 add_library(quadcheck::oracle_invsqrt ALIAS quadcheck_oracle_invsqrt)
 target_include_directories(quadcheck_oracle_invsqrt PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

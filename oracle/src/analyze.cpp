@@ -123,8 +123,8 @@ bool decide_from(QuadState& s, const CoeffEnclosure& c, double eps) {
 // The filter: stage 1 in double, then the binary128 tier where it cannot
 // decide, then binary128 where it is exact (exact_coeffs_q: an exactly zero
 // or tiny disc with short operands). True when every decision is certain.
-bool fast_decide(QuadState& s, const core::Ray& ray, double eps) {
-  const FastCoeffs fc = fast_coeffs(s.q, ray);
+bool fast_decide(QuadState& s, const Stage1<double>& s1, const core::Ray& ray, double eps) {
+  const FastCoeffs fc = fast_coeffs_of(s1);
   QuadInfo& qi = s.info;
   qi.A = fc.A, qi.A_err = fc.eA, qi.B = fc.B, qi.B_err = fc.eB;
   qi.C = fc.C, qi.C_err = fc.eC, qi.disc = fc.D, qi.disc_err = fc.eD;
@@ -463,10 +463,12 @@ Analysis analyze_impl(const vectors::Vector& v, const Options& opt, bool want_a,
   const std::size_t n = static_cast<std::size_t>(v.num_quads);
   std::vector<QuadState> qs(n);
   Tally tally;
+  Stage1Lanes lanes;  // stage 1 of every quadric, SIMD (uninitialised: the filter fills it)
+  if (!opt.force_exact && n > 0) stage1_lanes(v.quads.front().data(), n, v.ray, &lanes);
   for (std::size_t x = 0; x < n; ++x) {
     QuadState& s = qs[x];
     s.q = v.quads[x].data();
-    s.fast = !opt.force_exact && fast_decide(s, v.ray, eps);
+    s.fast = !opt.force_exact && fast_decide(s, lanes.at(x), v.ray, eps);
     if (s.fast) {
       ++tally.quads_fast;
       if (s.tight) ++tally.quads_tight;

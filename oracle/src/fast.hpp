@@ -25,6 +25,7 @@
 #pragma once
 
 #include <bit>
+#include <cstddef>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -159,47 +160,29 @@ struct Stage1 {
 inline double tabs(double x) { return std::fabs(x); }
 __extension__ typedef __float128 Quad;  // IEEE binary128 (the tight tier below)
 inline Quad tabs(Quad x) { return x < 0 ? -x : x; }
+#include "stage1_sums.inc"  // stage1_of: the sums on T (a number or a vector of lanes)
+
 template <typename T>
 inline Stage1<T> stage1(const float* q, const core::Ray& ray) {
-  using namespace core::layout;
-  const T a = q[kA], b = q[kB], c = q[kC], d = q[kD], e = q[kE];
-  const T f = q[kF], g = q[kG], h = q[kH], i = q[kI], j = q[kJ];
-  const T px = ray.origin[0], py = ray.origin[1], pz = ray.origin[2];
-  const T dx = ray.direction[0], dy = ray.direction[1], dz = ray.direction[2];
-  const T two = 2, four = 4;
-  const T b2 = two * b, c2 = two * c, f2 = two * f;
-  Stage1<T> r;
-  {
-    const T t0 = (a * dx) * dx, t1 = (b2 * dx) * dy, t2 = (c2 * dx) * dz;
-    const T t3 = (e * dy) * dy, t4 = (f2 * dy) * dz, t5 = (h * dz) * dz;
-    r.A = ((((t0 + t1) + t2) + t3) + t4) + t5;
-    r.MA = ((((tabs(t0) + tabs(t1)) + tabs(t2)) + tabs(t3)) + tabs(t4)) + tabs(t5);
-  }
-  {
-    const T s0 = (a * px) * dx, s1 = b * (px * dy + dx * py), s2 = c * (px * dz + dx * pz);
-    const T s3 = d * dx, s4 = (e * py) * dy, s5 = f * (py * dz + dy * pz), s6 = g * dy;
-    const T s7 = (h * pz) * dz, s8 = i * dz;
-    r.B = two * ((((((((s0 + s1) + s2) + s3) + s4) + s5) + s6) + s7) + s8);
-    r.MB = two * ((((((((tabs(s0) + tabs(s1)) + tabs(s2)) + tabs(s3)) + tabs(s4)) + tabs(s5)) + tabs(s6)) +
-                   tabs(s7)) +
-                  tabs(s8));
-  }
-  {
-    const T u0 = (a * px) * px, u1 = (b2 * px) * py, u2 = (c2 * px) * pz, u3 = (two * d) * px;
-    const T u4 = (e * py) * py, u5 = (f2 * py) * pz, u6 = (two * g) * py, u7 = (h * pz) * pz;
-    const T u8 = (two * i) * pz, u9 = j;
-    r.C = ((((((((u0 + u1) + u2) + u3) + u4) + u5) + u6) + u7) + u8) + u9;
-    r.MC = ((((((((tabs(u0) + tabs(u1)) + tabs(u2)) + tabs(u3)) + tabs(u4)) + tabs(u5)) + tabs(u6)) + tabs(u7)) +
-            tabs(u8)) +
-           tabs(u9);
-  }
-  r.D = r.B * r.B - (four * r.A) * r.C;
-  r.X = r.MB * r.MB + (four * r.MA) * r.MC;
-  return r;
+  T c[core::layout::kCoeffsPerQuad], o[3], dir[3];
+  for (std::size_t k = 0; k < core::layout::kCoeffsPerQuad; ++k) c[k] = q[k];
+  for (std::size_t k = 0; k < 3; ++k) o[k] = ray.origin[k], dir[k] = ray.direction[k];
+  return stage1_of<T>(c, o, dir, T(2), T(4), [](T x) { return tabs(x); });
 }
 
-inline FastCoeffs fast_coeffs(const float* q, const core::Ray& ray) {
-  const Stage1<double> s = stage1<double>(q, ray);
+// Stage 1 in double for quadrics 0..n-1 of coeffs (n <= kMaxQuads, ten
+// floats each) at once, one quadric per SIMD lane (stage1_simd.cpp,
+// Highway, the best target of the CPU): lane x holds stage1<double>(coeffs
+// + 10 x, ray), bit for bit (the same operations in the same order; IEEE
+// +, *, and |x| round alike in SIMD; never fused: -ffp-contract=off).
+struct Stage1Lanes {
+  static constexpr std::size_t kCap = 64;  // kMaxQuads rounded up to the widest vector (8 doubles)
+  alignas(64) double A[kCap], MA[kCap], B[kCap], MB[kCap], C[kCap], MC[kCap], D[kCap], X[kCap];
+  Stage1<double> at(std::size_t x) const { return {A[x], MA[x], B[x], MB[x], C[x], MC[x], D[x], X[x]}; }
+};
+void stage1_lanes(const float* coeffs, std::size_t n, const core::Ray& ray, Stage1Lanes* out);
+
+inline FastCoeffs fast_coeffs_of(const Stage1<double>& s) {
   FastCoeffs r;
   r.A = s.A, r.MA = s.MA, r.eA = 0x1p-50 * s.MA;
   r.B = s.B, r.MB = s.MB, r.eB = (3 * s.MB) * 0x1p-51;
@@ -207,6 +190,7 @@ inline FastCoeffs fast_coeffs(const float* q, const core::Ray& ray) {
   r.D = s.D, r.eD = (7 * s.X) * 0x1p-51;
   return r;
 }
+inline FastCoeffs fast_coeffs(const float* q, const core::Ray& ray) { return fast_coeffs_of(stage1<double>(q, ray)); }
 
 // |x^ - x| <= e  ->  an interval holding x.
 inline Iv iv_around(double x, double e) {
