@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <span>
 #include <stdexcept>
 
 #include "exact.hpp"
@@ -128,6 +129,14 @@ bool fast_decide(QuadState& s, const Stage1<double>& s1, const core::Ray& ray, d
   QuadInfo& qi = s.info;
   qi.A = fc.A, qi.A_err = fc.eA, qi.B = fc.B, qi.B_err = fc.eB;
   qi.C = fc.C, qi.C_err = fc.eC, qi.disc = fc.D, qi.disc_err = fc.eD;
+  // A certainly nonzero A and a certainly negative disc (about half the
+  // quadrics of a camera scene: the ray misses) need no interval: the signs
+  // decide, as decide_from would from the same bounds.
+  const int sa = sign_with_bound(fc.A, fc.eA, fc.MA);
+  if ((sa == 1 || sa == -1) && (fc.MB != 0 || fc.MC != 0) && sign_with_bound(fc.D, fc.eD, 1.0) == -1) {
+    qi.sign_a = to_sign(sa), qi.sign_disc = Sign::kNeg;
+    return true;
+  }
   if (decide_from(s, coeff_enclosure(fc), eps)) return true;
   CoeffEnclosure x;
   if (!decide_from(s, tight_coeffs(s.q, ray), eps) &&
@@ -435,12 +444,18 @@ Domain domain_of(const vectors::Vector& v) {
   auto finite = [](float x) { return (core::bits(x) & core::kExpMask) != core::kExpMask; };
   for (std::size_t k = 0; k < 3; ++k)
     if (!finite(v.ray.origin[k]) || !finite(v.ray.direction[k])) return Domain::kNonFinite;
-  // Branch-free over the evaluated coefficients (no early exit, so the
-  // compiler vectorises it): an exponent field of all ones is inf or NaN.
-  std::uint32_t non_finite = 0;
-  for (std::size_t x = 0; x < static_cast<std::size_t>(v.num_quads); ++x)
-    for (float c : v.quads[x]) non_finite |= (core::bits(c) & core::kExpMask) == core::kExpMask;
-  return non_finite ? Domain::kNonFinite : Domain::kOk;
+  // Branch-free over the evaluated coefficients, one flat run of floats (the
+  // kernel's buffer, as Vector::input() views it; no early exit, so the
+  // compiler vectorises it): an exponent field of all ones is inf or NaN,
+  // i.e. |bits| (sign cleared) above the largest finite float's.
+  const std::span<const float> c =
+      v.input().coeffs.first(static_cast<std::size_t>(v.num_quads) * core::layout::kCoeffsPerQuad);
+  std::uint32_t worst = 0;
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    const std::uint32_t m = core::bits(c[k]) & 0x7FFFFFFFU;
+    worst = m > worst ? m : worst;
+  }
+  return worst >= core::kExpMask ? Domain::kNonFinite : Domain::kOk;
 }
 
 Analysis analyze_impl(const vectors::Vector& v, const Options& opt, bool want_a, bool want_b) {

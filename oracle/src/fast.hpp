@@ -94,11 +94,18 @@ inline Iv iv_sqr(const Iv& a) {
 // quotients would not enclose a/b: a sign-certain B can still have an
 // interval that touches 0). 0 / b is exactly 0 (an exactly zero gradient
 // component keeps its +0 word).
+// With b of one sign, a / b is monotone in each argument, so the least and
+// the greatest of the four endpoint quotients are known from the signs and
+// two divisions suffice (for b > 0: lo = a.lo / (a.lo >= 0 ? b.hi : b.lo),
+// hi = a.hi / (a.hi >= 0 ? b.lo : b.hi); for b < 0 mirrored). Rounding is
+// monotone, so the rounded extreme is the extreme of the rounded four: the
+// same bits as taking the min and max of all four (up to the sign of a zero
+// quotient, which next_down and next_up map to the same double).
 inline Iv iv_div(const Iv& a, const Iv& b) {
   if (!iv_finite(a) || !iv_finite(b) || iv_contains_zero(b)) return kIvWhole;
   if (iv_is_zero(a)) return {0.0, 0.0};
-  const double p1 = a.lo / b.lo, p2 = a.lo / b.hi, p3 = a.hi / b.lo, p4 = a.hi / b.hi;
-  return {next_down(dmin(dmin(p1, p2), dmin(p3, p4))), next_up(dmax(dmax(p1, p2), dmax(p3, p4)))};
+  if (b.lo > 0) return {next_down(a.lo / (a.lo >= 0 ? b.hi : b.lo)), next_up(a.hi / (a.hi >= 0 ? b.lo : b.hi))};
+  return {next_down(a.hi / (a.hi >= 0 ? b.hi : b.lo)), next_up(a.lo / (a.lo >= 0 ? b.lo : b.hi))};
 }
 inline Iv iv_sqrt(const Iv& a) {  // a.lo >= 0
   return {dmax(0.0, next_down(std::sqrt(a.lo))), next_up(std::sqrt(a.hi))};

@@ -8,9 +8,10 @@ quadcheck_add_test(NAME test_oracle_rounding SOURCES rounding_test.cpp
 # >= 1M generated vectors: filter vs exact path. QUADCHECK_SCALE multiplies the count.
 quadcheck_add_test(NAME test_oracle_agreement SOURCES agreement_test.cpp
                    LIBS quadcheck::oracle LABELS property)
-# The filter's stage 1 on SIMD lanes against the scalar sums, every Highway
-# target (internal headers of oracle/src; ~1 s).
+# Internal pieces of the certified filter against plainer spellings: stage 1
+# on SIMD lanes against the scalar sums on every Highway target, the interval
+# division (internal headers of oracle/src; ~1 s).
 find_package(hwy 1.0 CONFIG REQUIRED)
-quadcheck_add_test(NAME test_oracle_stage1_simd SOURCES stage1_simd_test.cpp
+quadcheck_add_test(NAME test_oracle_filter_internal SOURCES filter_internal_test.cpp
                    LIBS quadcheck::oracle hwy::hwy LABELS unit)
-target_include_directories(test_oracle_stage1_simd PRIVATE ${PROJECT_SOURCE_DIR}/oracle/src)
+target_include_directories(test_oracle_filter_internal PRIVATE ${PROJECT_SOURCE_DIR}/oracle/src)

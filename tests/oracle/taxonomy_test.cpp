@@ -277,6 +277,29 @@ TEST(Taxonomy, Domain) {
   EXPECT_FALSE(run(v).exact_kernel.defined);
 }
 
+// Every evaluated coefficient is scanned, the last of 50 quadrics too; the
+// largest finite floats are finite; quadrics past num_quads are not read.
+TEST(Taxonomy, DomainScansEveryEvaluatedCoefficient) {
+  const vectors::Coeffs big{f(0x7F7FFFFFu), f(0xFF7FFFFFu), 0, 0, 1, 0, 0, 1, 0, -1};
+  for (std::size_t x : {std::size_t{0}, std::size_t{17}, std::size_t{49}})
+    for (std::size_t k = 0; k < core::layout::kCoeffsPerQuad; ++k)
+      for (std::uint32_t bad : {0x7F800000u, 0xFF800000u, 0x7FC00000u, 0xFFFFFFFFu, 0x7F800001u}) {
+        vectors::Vector v = make({kSphere}, kAlongX);
+        v.quads.assign(50, big);
+        v.num_quads = 50;
+        v.quads[x][k] = f(bad);
+        EXPECT_EQ(run(v).cls, Class::kDomainNonFinite) << x << " " << k << " " << bad;
+        v.quads[x][k] = big[k];
+        EXPECT_NE(oracle::analyze(v).domain, Domain::kNonFinite) << x << " " << k;
+      }
+  vectors::Vector v = make({kSphere, kSphere}, kAlongX);
+  v.quads[1][9] = f(0x7F800000u);
+  v.num_quads = 1;
+  EXPECT_EQ(oracle::analyze(v).domain, Domain::kOk);
+  v.num_quads = 2;
+  EXPECT_EQ(oracle::analyze(v).domain, Domain::kNonFinite);
+}
+
 TEST(Taxonomy, BackendMismatch) {
   const vectors::Vector v = make({kSphere}, kAlongX);
   vectors::Result r = model_result(v);

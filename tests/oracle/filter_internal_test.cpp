@@ -1,4 +1,7 @@
-// The filter's stage 1 on SIMD lanes (oracle/src/stage1_simd.cpp) against
+// Internal pieces of the certified filter (oracle/src/fast.hpp), against
+// plainer spellings of the same thing, bit for bit.
+//
+// Stage 1 on SIMD lanes (oracle/src/stage1_simd.cpp) against
 // the scalar stage1<double> (oracle/src/fast.hpp), bit for bit, on every
 // Highway target this machine runs: generated scenes (every family, 1 to 50
 // quadrics, so every lane position and the padding are exercised) and
@@ -7,7 +10,9 @@
 // decision or a reported QuadInfo value.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -23,7 +28,7 @@ namespace qv = quadcheck::vectors;
 
 namespace {
 
-class Stage1Simd : public ::testing::Test {
+class FilterInternal : public ::testing::Test {
  protected:
   void TearDown() override { hwy::SetSupportedTargetsForTest(0); }
 };
@@ -86,7 +91,7 @@ qv::Vector random_bits(std::mt19937_64& rng) {
   return v;
 }
 
-TEST_F(Stage1Simd, LanesEqualScalarOnEveryTarget) {
+TEST_F(FilterInternal, LanesEqualScalarOnEveryTarget) {
   const std::vector<qv::Vector> vs = generated();
   ASSERT_GT(vs.size(), 500U);
   const std::vector<std::int64_t> targets = hwy::SupportedAndGeneratedTargets();
@@ -100,6 +105,48 @@ TEST_F(Stage1Simd, LanesEqualScalarOnEveryTarget) {
     EXPECT_GT(lanes, 50000U) << hwy::TargetName(t);
     if (HasFailure()) FAIL() << "target " << hwy::TargetName(t);
   }
+}
+
+// iv_div's two sign-chosen divisions against the least and greatest of the
+// four endpoint quotients, on random intervals: every sign pattern, zero
+// endpoints, exponents from subnormal to overflowing quotients.
+TEST_F(FilterInternal, IntervalDivisionEqualsFourQuotients) {
+  std::mt19937_64 rng(7);
+  auto value = [&]() -> double {
+    switch (rng() % 8) {
+      case 0: return 0.0;
+      case 1: return -0.0;
+      case 2: return std::ldexp(static_cast<double>(rng() % 1000 + 1), static_cast<int>(rng() % 2100) - 1080);
+      default: {
+        const double m = static_cast<double>(rng() >> 11) * 0x1p-53 + 0.5;
+        return (rng() & 1 ? -m : m) * std::ldexp(1.0, static_cast<int>(rng() % 200) - 100);
+      }
+    }
+  };
+  auto four = [](const qd::Iv& a, const qd::Iv& b) {
+    const double p1 = a.lo / b.lo, p2 = a.lo / b.hi, p3 = a.hi / b.lo, p4 = a.hi / b.hi;
+    return qd::Iv{qd::next_down(std::min(std::min(p1, p2), std::min(p3, p4))),
+                  qd::next_up(std::max(std::max(p1, p2), std::max(p3, p4)))};
+  };
+  int checked = 0;
+  for (int k = 0; k < 2000000; ++k) {
+    double a0 = value(), a1 = value(), b0 = std::fabs(value()), b1 = std::fabs(value());
+    if (a1 < a0) std::swap(a0, a1);
+    if (b0 == 0 || b1 == 0) continue;  // b must not contain zero
+    if (b1 < b0) std::swap(b0, b1);
+    if (rng() & 1) std::swap(b0, b1), b0 = -b0, b1 = -b1;
+    const qd::Iv a{a0, a1}, b{b0, b1};
+    if (a0 == 0 && a1 == 0) continue;  // iv_div's exact zero
+    if (!std::isfinite(a0) || !std::isfinite(a1) || !std::isfinite(b0) || !std::isfinite(b1)) {
+      ASSERT_TRUE(std::isinf(qd::iv_div(a, b).lo) && std::isinf(qd::iv_div(a, b).hi));  // the whole line
+      continue;
+    }
+    const qd::Iv got = qd::iv_div(a, b), want = four(a, b);
+    ASSERT_EQ(bits(got.lo), bits(want.lo)) << std::hexfloat << a0 << " " << a1 << " / " << b0 << " " << b1;
+    ASSERT_EQ(bits(got.hi), bits(want.hi)) << std::hexfloat << a0 << " " << a1 << " / " << b0 << " " << b1;
+    ++checked;
+  }
+  EXPECT_GT(checked, 1000000);
 }
 
 }  // namespace
