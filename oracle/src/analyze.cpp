@@ -446,16 +446,14 @@ Domain domain_of(const vectors::Vector& v) {
     if (!finite(v.ray.origin[k]) || !finite(v.ray.direction[k])) return Domain::kNonFinite;
   // Branch-free over the evaluated coefficients, one flat run of floats (the
   // kernel's buffer, as Vector::input() views it; no early exit, so the
-  // compiler vectorises it): an exponent field of all ones is inf or NaN,
-  // i.e. |bits| (sign cleared) above the largest finite float's.
+  // compiler vectorises it, and only an OR carries from one float to the
+  // next): adding 1 to the exponent field carries into the sign bit exactly
+  // when the field is all ones (inf or NaN).
   const std::span<const float> c =
       v.input().coeffs.first(static_cast<std::size_t>(v.num_quads) * core::layout::kCoeffsPerQuad);
-  std::uint32_t worst = 0;
-  for (std::size_t k = 0; k < c.size(); ++k) {
-    const std::uint32_t m = core::bits(c[k]) & 0x7FFFFFFFU;
-    worst = m > worst ? m : worst;
-  }
-  return worst >= core::kExpMask ? Domain::kNonFinite : Domain::kOk;
+  std::uint32_t carry = 0;
+  for (const float x : c) carry |= (core::bits(x) & core::kExpMask) + 0x0080'0000U;
+  return (carry & 0x8000'0000U) ? Domain::kNonFinite : Domain::kOk;
 }
 
 Analysis analyze_impl(const vectors::Vector& v, const Options& opt, bool want_a, bool want_b) {
