@@ -406,8 +406,10 @@ inline double dist(float k, const detail::Iv& x) {
 
 // The trace's floats against the certified filter's enclosures of the exact
 // values (fast.hpp: stage 1 for A, B, C, disc; stage 2 for the roots).
-QuadVals quad_enclosure(const float* q, const core::Ray& ray, const core::QuadTrace& tr) {
-  const detail::FastCoeffs fc = detail::fast_coeffs(q, ray);
+// s1: the quadric's stage 1 (run() computes every quadric's at once on SIMD
+// lanes, detail::stage1_lanes: the same bits as detail::stage1<double>).
+QuadVals quad_enclosure(const detail::Stage1<double>& s1, const core::QuadTrace& tr) {
+  const detail::FastCoeffs fc = detail::fast_coeffs_of(s1);
   QuadVals qv;
   qv.A = {tr.A, dist_around(tr.A, fc.A, fc.eA)};
   qv.B = {tr.B, dist_around(tr.B, fc.B, fc.eB)};
@@ -542,10 +544,13 @@ VectorBounds run(const vectors::Vector& v, const core::Trace& tr, const core::Pr
   std::array<char, core::layout::kMaxQuads> has;
   bool win_enclosed = false;
   detail::Iv win_x{0, 0};
+  detail::Stage1Lanes lanes;  // uninitialised: filled for the enclosure method
+  if (method == BoundMethod::kEnclosure && n > 0) detail::stage1_lanes(v.quads.front().data(), n, v.ray, &lanes);
   for (std::size_t x = 0; x < n; ++x) {
     const float* q = v.quads[x].data();
     const core::QuadTrace& qt = tr.quads[x];
-    const QuadVals qv = method == BoundMethod::kEnclosure ? quad_enclosure(q, v.ray, qt) : quad_running<A>(q, v.ray, qt);
+    const QuadVals qv =
+        method == BoundMethod::kEnclosure ? quad_enclosure(lanes.at(x), qt) : quad_running<A>(q, v.ray, qt);
     const QuadOut qo = decide<A>(qv, eps, prof.eps, qt);
     has[x] = qo.has_cand;
     cand[x] = qo.cand;
