@@ -107,6 +107,28 @@ TEST_F(FilterInternal, LanesEqualScalarOnEveryTarget) {
   }
 }
 
+// next_up and next_down are nextafter towards +inf and -inf on every
+// encoding class: zeros, subnormals, the binade edges, the largest finite,
+// infinities (NaN stays NaN), and random bit patterns.
+TEST_F(FilterInternal, NextUpAndDownAreNextafter) {
+  std::vector<std::uint64_t> us = {0, 1, 2, 0x000F'FFFF'FFFF'FFFFULL, 0x0010'0000'0000'0000ULL,
+                                   0x3FF0'0000'0000'0000ULL, 0x3FEF'FFFF'FFFF'FFFFULL, 0x7FEF'FFFF'FFFF'FFFFULL,
+                                   0x7FF0'0000'0000'0000ULL, 0x7FF8'0000'0000'0000ULL, 0x7FF0'0000'0000'0001ULL};
+  for (std::size_t k = 0, m = us.size(); k < m; ++k) us.push_back(us[k] | 0x8000'0000'0000'0000ULL);
+  std::mt19937_64 rng(11);
+  for (int k = 0; k < 1000000; ++k) us.push_back(rng());
+  for (const std::uint64_t u : us) {
+    const double x = std::bit_cast<double>(u);
+    const double up = qd::next_up(x), down = qd::next_down(x);
+    if (std::isnan(x)) {
+      EXPECT_TRUE(std::isnan(up) && std::isnan(down)) << std::hex << u;
+      continue;
+    }
+    ASSERT_EQ(bits(up), bits(std::nextafter(x, INFINITY))) << std::hex << u;
+    ASSERT_EQ(bits(down), bits(std::nextafter(x, -INFINITY))) << std::hex << u;
+  }
+}
+
 // iv_div's two sign-chosen divisions against the least and greatest of the
 // four endpoint quotients, on random intervals: every sign pattern, zero
 // endpoints, exponents from subnormal to overflowing quotients.
