@@ -14,8 +14,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
+#include <string>
 #include <thread>
 
+#include "quadcheck/oracle/bounds.hpp"
 #include "quadcheck/vectors/generate.hpp"
 #include "support.hpp"
 
@@ -399,6 +401,98 @@ TEST(Agreement, Binary128TierMatchesExactOnGrazingRays) {
               static_cast<unsigned long long>(tangent_exact_quads));
   EXPECT_EQ(tangent_exact_quads, 0u);
   EXPECT_LT(fast_exact_quads * 20, fast_quads);
+}
+
+// Stage 1 runs on SIMD lanes, one quadric per lane (oracle/src/stage1_simd.cpp),
+// and a certainly negative disc is decided from the signs alone: every
+// quadric count 1..50 (so every lane position, a part-filled last vector
+// and its zero padding), with quadrics of every kind in every position:
+// typical surfaces, certain misses (a ray far from a sphere: the sign
+// shortcut), grazing misses and hits (disc beside its bound: no shortcut),
+// exactly tangent spheres, and random bit patterns. The filter must equal
+// force_exact on every decision and both references, and the bound must be
+// defined; the shortcut must have fired and the grazing ones must have gone
+// past it.
+TEST(Agreement, EveryLanePositionMatchesExact) {
+  Rng r{0x1A5E5u};
+  Options fast, exact;
+  exact.force_exact = true;
+  std::uint64_t mismatches = 0, quads = 0, certain_misses = 0, grazing = 0, misses_fast = 0;
+  for (int n = 1; n <= 50; ++n)
+    for (int rep = 0; rep < 12; ++rep) {
+      vectors::Vector v;
+      v.id = "lanes/" + std::to_string(n) + "/" + std::to_string(rep);
+      v.ray.origin = point(r, 12);
+      v.ray.direction = {r.range(-1, 1), r.range(-1, 1), r.range(-1, 1)};
+      const core::Ray& ray = v.ray;
+      for (int x = 0; x < n; ++x) {
+        std::array<float, 3> c{};
+        Coeffs q = typical_quadric(r, &c);
+        switch (r.below(6)) {
+          case 0: {  // a unit sphere 40 units off the ray's line: disc certainly negative
+            const double d0 = ray.direction[0], d1 = ray.direction[1], d2 = ray.direction[2];
+            // w = d x e_z (or d x e_x when d is near the z axis), scaled to length 40
+            double w0 = d1, w1 = -d0, w2 = 0;
+            if (std::hypot(w0, w1) < 0.1) w0 = 0, w1 = d2, w2 = -d1;
+            const double len = std::sqrt(w0 * w0 + w1 * w1 + w2 * w2);
+            if (len == 0) break;
+            const std::array<float, 3> off = {static_cast<float>(ray.origin[0] + 40 * w0 / len),
+                                              static_cast<float>(ray.origin[1] + 40 * w1 / len),
+                                              static_cast<float>(ray.origin[2] + 40 * w2 / len)};
+            q = shape(r, off, {1, 1, 1}, 1, false);
+            ++certain_misses;
+            break;
+          }
+          case 1: {  // a sphere through which the ray just grazes: disc ~ 2^-k of B^2
+            const int k = 10 + r.below(40);
+            const float rad = r.range(0.5, 3);
+            const std::array<float, 3> o = ray.origin;
+            // centre on the normal of the direction, at distance rad (1 +- 2^-k)
+            const double dn = std::hypot(ray.direction[0], ray.direction[1]);
+            if (dn == 0) break;
+            const double h = rad * (1 + (r.chance(0.5) ? 1 : -1) * std::ldexp(1.0, -k));
+            const double t = r.range(2, 20);
+            const std::array<float, 3> cen = {
+                static_cast<float>(o[0] + t * ray.direction[0] - h * ray.direction[1] / dn),
+                static_cast<float>(o[1] + t * ray.direction[1] + h * ray.direction[0] / dn),
+                static_cast<float>(o[2] + t * ray.direction[2])};
+            q = shape(r, cen, {1, 1, 1}, rad * rad, false);
+            ++grazing;
+            break;
+          }
+          case 2:
+            for (auto& w : q) w = r.finite_bits();
+            break;
+          default:
+            break;
+        }
+        v.quads.push_back(q);
+      }
+      v.num_quads = n;
+      quads += static_cast<std::uint64_t>(n);
+      const Analysis a = analyze(v, fast);
+      const Analysis b = analyze(v, exact);
+      bool ok = a.domain == b.domain && same_ref(a.exact_kernel, b.exact_kernel) &&
+                same_ref(a.geometric, b.geometric) && a.quads.size() == b.quads.size();
+      for (std::size_t x = 0; ok && x < a.quads.size(); ++x) ok = same_quad(a.quads[x], b.quads[x]);
+      for (const QuadInfo& qi : a.quads) misses_fast += qi.sign_disc == Sign::kNeg && !qi.exact_path;
+      if (a.domain == Domain::kOk) {
+        core::Trace tr;
+        core::evaluate(v.input(), core::Profile{}, &tr);
+        ok = ok && bound(v, tr, core::Profile{}).defined;
+        if (rep % 3 == 0) {
+          const vectors::Result res = testing::model_result(v);
+          const Judgement jf = judge(v, res, fast), je = judge(v, res, exact);
+          ok = ok && jf.cls == je.cls && jf.cls != Class::kUnexplained;
+        }
+      }
+      if (!ok && mismatches++ < 10) dump(v, "lanes vs exact");
+    }
+  EXPECT_EQ(mismatches, 0u);
+  EXPECT_EQ(quads, 50u * 51u / 2u * 12u);
+  EXPECT_GT(certain_misses, 1000u);
+  EXPECT_GE(misses_fast, certain_misses);  // the constructed misses (and more) decided by the filter
+  EXPECT_GT(grazing, 1000u);
 }
 
 }  // namespace
