@@ -19,7 +19,8 @@
 // Counters: ns/test = time per ray-quadric test (quadrics the kernel loops over);
 // x_core = that time over BM_Core's on the same set (measured once, beside);
 // exact_quads = share of quadrics the filter could not decide; exact_refs = share of references
-// whose words took the MPFR path (outputs_exact); exact_hits (BM_Judge) = share
+// whose words took the MPFR path (outputs_exact); tight_refs = share of references whose words
+// came from the binary128 tier (outputs_tight); exact_hits (BM_Judge) = share
 // of judged hits whose errors needed the exact check_hit (oracle::check_hit_certified).
 #include <benchmark/benchmark.h>
 
@@ -159,6 +160,7 @@ void run(benchmark::State& state, Job job, bool force_exact) {
   state.counters["exact_quads"] = quads > 0 ? static_cast<double>(c.quads_exact) / quads : 0.0;
   const double refs = static_cast<double>(c.outputs_fast + c.outputs_exact);
   if (refs > 0) state.counters["exact_refs"] = static_cast<double>(c.outputs_exact) / refs;
+  if (refs > 0) state.counters["tight_refs"] = static_cast<double>(c.outputs_tight) / refs;
   const double hits = static_cast<double>(c.hits_fast + c.hits_exact);
   if (hits > 0) state.counters["exact_hits"] = static_cast<double>(c.hits_exact) / hits;
 }
