@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <span>
 #include <stdexcept>
 
 #include "exact.hpp"
@@ -123,11 +124,19 @@ bool decide_from(QuadState& s, const CoeffEnclosure& c, double eps) {
 // The filter: stage 1 in double, then the binary128 tier where it cannot
 // decide, then binary128 where it is exact (exact_coeffs_q: an exactly zero
 // or tiny disc with short operands). True when every decision is certain.
-bool fast_decide(QuadState& s, const core::Ray& ray, double eps) {
-  const FastCoeffs fc = fast_coeffs(s.q, ray);
+bool fast_decide(QuadState& s, const Stage1<double>& s1, const core::Ray& ray, double eps) {
+  const FastCoeffs fc = fast_coeffs_of(s1);
   QuadInfo& qi = s.info;
   qi.A = fc.A, qi.A_err = fc.eA, qi.B = fc.B, qi.B_err = fc.eB;
   qi.C = fc.C, qi.C_err = fc.eC, qi.disc = fc.D, qi.disc_err = fc.eD;
+  // A certainly nonzero A and a certainly negative disc (about half the
+  // quadrics of a camera scene: the ray misses) need no interval: the signs
+  // decide, as decide_from would from the same bounds.
+  const int sa = sign_with_bound(fc.A, fc.eA, fc.MA);
+  if ((sa == 1 || sa == -1) && (fc.MB != 0 || fc.MC != 0) && sign_with_bound(fc.D, fc.eD, 1.0) == -1) {
+    qi.sign_a = to_sign(sa), qi.sign_disc = Sign::kNeg;
+    return true;
+  }
   if (decide_from(s, coeff_enclosure(fc), eps)) return true;
   CoeffEnclosure x;
   if (!decide_from(s, tight_coeffs(s.q, ray), eps) &&
@@ -435,12 +444,16 @@ Domain domain_of(const vectors::Vector& v) {
   auto finite = [](float x) { return (core::bits(x) & core::kExpMask) != core::kExpMask; };
   for (std::size_t k = 0; k < 3; ++k)
     if (!finite(v.ray.origin[k]) || !finite(v.ray.direction[k])) return Domain::kNonFinite;
-  // Branch-free over the evaluated coefficients (no early exit, so the
-  // compiler vectorises it): an exponent field of all ones is inf or NaN.
-  std::uint32_t non_finite = 0;
-  for (std::size_t x = 0; x < static_cast<std::size_t>(v.num_quads); ++x)
-    for (float c : v.quads[x]) non_finite |= (core::bits(c) & core::kExpMask) == core::kExpMask;
-  return non_finite ? Domain::kNonFinite : Domain::kOk;
+  // Branch-free over the evaluated coefficients, one flat run of floats (the
+  // kernel's buffer, as Vector::input() views it; no early exit, so the
+  // compiler vectorises it, and only an OR carries from one float to the
+  // next): adding 1 to the exponent field carries into the sign bit exactly
+  // when the field is all ones (inf or NaN).
+  const std::span<const float> c =
+      v.input().coeffs.first(static_cast<std::size_t>(v.num_quads) * core::layout::kCoeffsPerQuad);
+  std::uint32_t carry = 0;
+  for (const float x : c) carry |= (core::bits(x) & core::kExpMask) + 0x0080'0000U;
+  return (carry & 0x8000'0000U) ? Domain::kNonFinite : Domain::kOk;
 }
 
 Analysis analyze_impl(const vectors::Vector& v, const Options& opt, bool want_a, bool want_b) {
@@ -463,10 +476,12 @@ Analysis analyze_impl(const vectors::Vector& v, const Options& opt, bool want_a,
   const std::size_t n = static_cast<std::size_t>(v.num_quads);
   std::vector<QuadState> qs(n);
   Tally tally;
+  Stage1Lanes lanes;  // stage 1 of every quadric, SIMD (uninitialised: the filter fills it)
+  if (!opt.force_exact && n > 0) stage1_lanes(v.quads.front().data(), n, v.ray, &lanes);
   for (std::size_t x = 0; x < n; ++x) {
     QuadState& s = qs[x];
     s.q = v.quads[x].data();
-    s.fast = !opt.force_exact && fast_decide(s, v.ray, eps);
+    s.fast = !opt.force_exact && fast_decide(s, lanes.at(x), v.ray, eps);
     if (s.fast) {
       ++tally.quads_fast;
       if (s.tight) ++tally.quads_tight;

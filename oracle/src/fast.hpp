@@ -25,6 +25,7 @@
 #pragma once
 
 #include <bit>
+#include <cstddef>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -39,11 +40,18 @@ namespace quadcheck::oracle::detail {
 // is correctly rounded, so the exact result lies within one ulp of the
 // rounded one, in the subnormal range too: next_down(fl(x)) <= x <=
 // next_up(fl(x)). Infinite or NaN endpoints make the caller fall back.
+// next_up(x) is std::nextafter(x, +inf) for every x (NaN gives x back), on
+// the encoding and without branches (the signs of interval ends are data,
+// so a branch on them mispredicts; ~6% of reference()'s time on 50-quadric
+// scenes): +1 on the encoding when the sign is clear, -1 when set; +-0
+// gives the least subnormal; +inf and NaN stay.
 inline double next_up(double x) {
-  if (x != x || x == INFINITY) return x;
-  if (x == 0) return 0x1p-1074;
   const std::uint64_t u = std::bit_cast<std::uint64_t>(x);
-  return std::bit_cast<double>(x > 0 ? u + 1 : u - 1);
+  const std::uint64_t mag = u & 0x7FFF'FFFF'FFFF'FFFFULL;
+  std::uint64_t r = u + 1 - ((u >> 63) << 1);
+  r = mag == 0 ? 1 : r;
+  r = (mag > 0x7FF0'0000'0000'0000ULL || u == 0x7FF0'0000'0000'0000ULL) ? u : r;
+  return std::bit_cast<double>(r);
 }
 inline double next_down(double x) { return -next_up(-x); }
 
@@ -93,11 +101,18 @@ inline Iv iv_sqr(const Iv& a) {
 // quotients would not enclose a/b: a sign-certain B can still have an
 // interval that touches 0). 0 / b is exactly 0 (an exactly zero gradient
 // component keeps its +0 word).
+// With b of one sign, a / b is monotone in each argument, so the least and
+// the greatest of the four endpoint quotients are known from the signs and
+// two divisions suffice (for b > 0: lo = a.lo / (a.lo >= 0 ? b.hi : b.lo),
+// hi = a.hi / (a.hi >= 0 ? b.lo : b.hi); for b < 0 mirrored). Rounding is
+// monotone, so the rounded extreme is the extreme of the rounded four: the
+// same bits as taking the min and max of all four (up to the sign of a zero
+// quotient, which next_down and next_up map to the same double).
 inline Iv iv_div(const Iv& a, const Iv& b) {
   if (!iv_finite(a) || !iv_finite(b) || iv_contains_zero(b)) return kIvWhole;
   if (iv_is_zero(a)) return {0.0, 0.0};
-  const double p1 = a.lo / b.lo, p2 = a.lo / b.hi, p3 = a.hi / b.lo, p4 = a.hi / b.hi;
-  return {next_down(dmin(dmin(p1, p2), dmin(p3, p4))), next_up(dmax(dmax(p1, p2), dmax(p3, p4)))};
+  if (b.lo > 0) return {next_down(a.lo / (a.lo >= 0 ? b.hi : b.lo)), next_up(a.hi / (a.hi >= 0 ? b.lo : b.hi))};
+  return {next_down(a.hi / (a.hi >= 0 ? b.hi : b.lo)), next_up(a.lo / (a.lo >= 0 ? b.lo : b.hi))};
 }
 inline Iv iv_sqrt(const Iv& a) {  // a.lo >= 0
   return {dmax(0.0, next_down(std::sqrt(a.lo))), next_up(std::sqrt(a.hi))};
@@ -159,47 +174,29 @@ struct Stage1 {
 inline double tabs(double x) { return std::fabs(x); }
 __extension__ typedef __float128 Quad;  // IEEE binary128 (the tight tier below)
 inline Quad tabs(Quad x) { return x < 0 ? -x : x; }
+#include "stage1_sums.inc"  // stage1_of: the sums on T (a number or a vector of lanes)
+
 template <typename T>
 inline Stage1<T> stage1(const float* q, const core::Ray& ray) {
-  using namespace core::layout;
-  const T a = q[kA], b = q[kB], c = q[kC], d = q[kD], e = q[kE];
-  const T f = q[kF], g = q[kG], h = q[kH], i = q[kI], j = q[kJ];
-  const T px = ray.origin[0], py = ray.origin[1], pz = ray.origin[2];
-  const T dx = ray.direction[0], dy = ray.direction[1], dz = ray.direction[2];
-  const T two = 2, four = 4;
-  const T b2 = two * b, c2 = two * c, f2 = two * f;
-  Stage1<T> r;
-  {
-    const T t0 = (a * dx) * dx, t1 = (b2 * dx) * dy, t2 = (c2 * dx) * dz;
-    const T t3 = (e * dy) * dy, t4 = (f2 * dy) * dz, t5 = (h * dz) * dz;
-    r.A = ((((t0 + t1) + t2) + t3) + t4) + t5;
-    r.MA = ((((tabs(t0) + tabs(t1)) + tabs(t2)) + tabs(t3)) + tabs(t4)) + tabs(t5);
-  }
-  {
-    const T s0 = (a * px) * dx, s1 = b * (px * dy + dx * py), s2 = c * (px * dz + dx * pz);
-    const T s3 = d * dx, s4 = (e * py) * dy, s5 = f * (py * dz + dy * pz), s6 = g * dy;
-    const T s7 = (h * pz) * dz, s8 = i * dz;
-    r.B = two * ((((((((s0 + s1) + s2) + s3) + s4) + s5) + s6) + s7) + s8);
-    r.MB = two * ((((((((tabs(s0) + tabs(s1)) + tabs(s2)) + tabs(s3)) + tabs(s4)) + tabs(s5)) + tabs(s6)) +
-                   tabs(s7)) +
-                  tabs(s8));
-  }
-  {
-    const T u0 = (a * px) * px, u1 = (b2 * px) * py, u2 = (c2 * px) * pz, u3 = (two * d) * px;
-    const T u4 = (e * py) * py, u5 = (f2 * py) * pz, u6 = (two * g) * py, u7 = (h * pz) * pz;
-    const T u8 = (two * i) * pz, u9 = j;
-    r.C = ((((((((u0 + u1) + u2) + u3) + u4) + u5) + u6) + u7) + u8) + u9;
-    r.MC = ((((((((tabs(u0) + tabs(u1)) + tabs(u2)) + tabs(u3)) + tabs(u4)) + tabs(u5)) + tabs(u6)) + tabs(u7)) +
-            tabs(u8)) +
-           tabs(u9);
-  }
-  r.D = r.B * r.B - (four * r.A) * r.C;
-  r.X = r.MB * r.MB + (four * r.MA) * r.MC;
-  return r;
+  T c[core::layout::kCoeffsPerQuad], o[3], dir[3];
+  for (std::size_t k = 0; k < core::layout::kCoeffsPerQuad; ++k) c[k] = q[k];
+  for (std::size_t k = 0; k < 3; ++k) o[k] = ray.origin[k], dir[k] = ray.direction[k];
+  return stage1_of<T>(c, o, dir, T(2), T(4), [](T x) { return tabs(x); });
 }
 
-inline FastCoeffs fast_coeffs(const float* q, const core::Ray& ray) {
-  const Stage1<double> s = stage1<double>(q, ray);
+// Stage 1 in double for quadrics 0..n-1 of coeffs (n <= kMaxQuads, ten
+// floats each) at once, one quadric per SIMD lane (stage1_simd.cpp,
+// Highway, the best target of the CPU): lane x holds stage1<double>(coeffs
+// + 10 x, ray), bit for bit (the same operations in the same order; IEEE
+// +, *, and |x| round alike in SIMD; never fused: -ffp-contract=off).
+struct Stage1Lanes {
+  static constexpr std::size_t kCap = 64;  // kMaxQuads rounded up to the widest vector (8 doubles)
+  alignas(64) double A[kCap], MA[kCap], B[kCap], MB[kCap], C[kCap], MC[kCap], D[kCap], X[kCap];
+  Stage1<double> at(std::size_t x) const { return {A[x], MA[x], B[x], MB[x], C[x], MC[x], D[x], X[x]}; }
+};
+void stage1_lanes(const float* coeffs, std::size_t n, const core::Ray& ray, Stage1Lanes* out);
+
+inline FastCoeffs fast_coeffs_of(const Stage1<double>& s) {
   FastCoeffs r;
   r.A = s.A, r.MA = s.MA, r.eA = 0x1p-50 * s.MA;
   r.B = s.B, r.MB = s.MB, r.eB = (3 * s.MB) * 0x1p-51;
@@ -207,6 +204,7 @@ inline FastCoeffs fast_coeffs(const float* q, const core::Ray& ray) {
   r.D = s.D, r.eD = (7 * s.X) * 0x1p-51;
   return r;
 }
+inline FastCoeffs fast_coeffs(const float* q, const core::Ray& ray) { return fast_coeffs_of(stage1<double>(q, ray)); }
 
 // |x^ - x| <= e  ->  an interval holding x.
 inline Iv iv_around(double x, double e) {
