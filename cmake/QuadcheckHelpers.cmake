@@ -68,7 +68,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t*, std::size_t) { return
   unset(CMAKE_REQUIRED_LINK_OPTIONS)
   if(QUADCHECK_HAVE_LIBFUZZER)
     set(QUADCHECK_LIBFUZZER ON)
-    add_compile_options(-fsanitize=fuzzer-no-link)
+    # Coverage only of our own code (fuzz/coverage.ignorelist names the
+    # library templates left out). The list is copied under a name holding
+    # its hash: ccache does not hash the list's contents, but it does hash
+    # the flag, so an edited list recompiles everything.
+    set(_ignorelist ${PROJECT_SOURCE_DIR}/fuzz/coverage.ignorelist)
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_ignorelist})
+    file(SHA256 ${_ignorelist} _ignorelist_hash)
+    string(SUBSTRING ${_ignorelist_hash} 0 12 _ignorelist_hash)
+    set(_ignorelist_copy ${PROJECT_BINARY_DIR}/coverage-${_ignorelist_hash}.ignorelist)
+    configure_file(${_ignorelist} ${_ignorelist_copy} COPYONLY)
+    add_compile_options(-fsanitize=fuzzer-no-link -fsanitize-coverage-ignorelist=${_ignorelist_copy})
   else()
     message(WARNING "QUADCHECK_BUILD_FUZZ: ${CMAKE_CXX_COMPILER_ID} cannot link -fsanitize=fuzzer; "
                     "the fuzz targets link the replay driver (fuzz/replay_main.cpp) instead")
