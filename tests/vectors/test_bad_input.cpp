@@ -260,6 +260,62 @@ TEST(BadInput, Results) {
   EXPECT_EQ(result_error(res("a", w8, "ok").substr(0, 20)).rfind("r.jsonl:1: truncated last line (no newline at end of file): ", 0), 0u);
 }
 
+// Result lines are read by a SAX handler (vectors/src/parse.cpp) that must
+// answer as a DOM would: a repeated key's last value counts, unknown keys and
+// their nested values are ignored, malformed JSON anywhere wins over a
+// semantic error earlier on the line, and the keys are checked in a fixed
+// order (id, words, geometric, status, backend, profile).
+TEST(BadInput, ResultLinesAsTheDomReadsThem) {
+  const std::string w8 = R"(["0x3F800000","0x00000000","0x00000000","0x00000000","0x00000000","0x00000000","0x00000000","0x00000000"])";
+  const std::string tail = R"(,"status":"ok","backend":"core","profile":"p"})" "\n";
+  auto line = [&](const std::string& head) { return "{" + head + tail; };
+  // The last of a repeated key counts, for strings, words and geometric.
+  EXPECT_EQ(result_error(line(R"("id":"","id":"a","words":)" + w8)), "no error");
+  EXPECT_EQ(result_error(line(R"("id":"a","id":"","words":)" + w8)),
+            "r.jsonl:1: \"id\" must be a non-empty string, got an empty string");
+  EXPECT_EQ(result_error(line(R"("id":"a","words":[1],"words":)" + w8)), "no error");
+  EXPECT_EQ(result_error(line(R"("id":"a","words":)" + w8 + R"(,"words":{"x":1})")),
+            "r.jsonl:1: \"words\" must be an array of 8 bit-pattern strings, got an object");
+  EXPECT_EQ(result_error(line(R"("id":"a","words":)" + w8 + R"(,"geometric":{"words":)" + w8 +
+                              R"(},"geometric":{"other":1})")),
+            "r.jsonl:1: missing key \"geometric\".\"words\"");
+  EXPECT_EQ(result_error(line(R"("id":"a","words":)" + w8 + R"(,"geometric":[],"geometric":{"words":)" + w8 + "}")),
+            "no error");
+  // Unknown keys, nested values and the order of keys do not matter.
+  EXPECT_EQ(result_error(R"({"x":{"id":"b","words":[[1]],"y":[{"z":null}]},"profile":"","backend":"core",)"
+                         R"("status":"ok","words":)" + w8 + R"(,"id":"a"})" "\n"),
+            "no error");
+  // Element types and texts in the messages; elements past the eighth.
+  EXPECT_EQ(result_error(line(R"("id":"a","words":["0x3F800000",[1,2],3,4,5,6,7,8])")),
+            "r.jsonl:1: \"words\"[1]: need \"0x\" and exactly 8 hex digits, got an array");
+  EXPECT_EQ(result_error(line(R"("id":"a","words":["0x3F800000","0x3F80000","0x3F800000",{},5,6,7,8])")),
+            "r.jsonl:1: \"words\"[1]: need \"0x\" and exactly 8 hex digits, got \"0x3F80000\"");
+  EXPECT_EQ(result_error(line(R"("id":"a","words":["0x3F800000",1,2,3,4,5,6,7,8,null])")),
+            "r.jsonl:1: \"words\" has 10 values, needs 8");
+  EXPECT_EQ(result_error(line(R"("id":"a","words":)" + w8 + R"(,"geometric":{"words":[true,1,2,3,4,5,6,7]})")),
+            "r.jsonl:1: \"geometric\".\"words\"[0]: need \"0x\" and exactly 8 hex digits, got a boolean");
+  EXPECT_EQ(result_error(line(R"("id":"a","words":)" + w8 + R"(,"geometric":"x")")),
+            "r.jsonl:1: \"geometric\" must be an object, got a string");
+  // The order of the checks: id before words, words before status, ...
+  EXPECT_EQ(result_error(R"({"words":7,"id":5})" "\n"), "r.jsonl:1: \"id\" must be a non-empty string, got a number");
+  EXPECT_EQ(result_error(R"({"id":"a","words":null,"status":1})" "\n"),
+            "r.jsonl:1: \"words\" must be an array of 8 bit-pattern strings, got null");
+  EXPECT_EQ(result_error(R"({"id":"a","words":)" + w8 + R"(,"status":"ok","backend":"core","profile":[]})" "\n"),
+            "r.jsonl:1: \"profile\" must be a string, got an array");
+  EXPECT_EQ(result_error(R"({"id":"a","words":)" + w8 + R"(,"status":"ok","backend":"","profile":""})" "\n"),
+            "r.jsonl:1: \"backend\" must be a non-empty string, got an empty string");
+  EXPECT_EQ(result_error(R"({"id":"a","words":)" + w8 + R"(,"status":"ok","profile":""})" "\n"),
+            "r.jsonl:1: missing key \"backend\"");
+  EXPECT_EQ(result_error(R"({"id":"a","quadcheck":1})" "\n"),
+            "r.jsonl:1: a provenance header (\"quadcheck\") is allowed only on line 1");
+  EXPECT_EQ(result_error("[1,{\"id\":\"a\"}]\n"), "r.jsonl:1: a result line must be a JSON object");
+  EXPECT_EQ(result_error("\"id\"\n"), "r.jsonl:1: a result line must be a JSON object");
+  // Malformed JSON after a semantic error is still malformed JSON.
+  const std::string e = result_error(R"({"id":5,"words":[1],"x":[})" "\n");
+  EXPECT_EQ(e.rfind("r.jsonl:1: malformed JSON: ", 0), 0u) << e;
+  EXPECT_EQ(result_error("{\"id\":\"a\"} {}\n").rfind("r.jsonl:1: malformed JSON: ", 0), 0u);
+}
+
 // Every prefix of a real line, and every one-byte mutation of it, either parses
 // or throws InputError (run under ASan+UBSan too: no crash, no UB).
 TEST(BadInput, PrefixesAndMutationsNeverCrash) {

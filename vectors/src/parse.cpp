@@ -1,8 +1,9 @@
 // quadcheck vectors: parsing vector, result and header lines.
 //
 // Vector lines go through nlohmann's SAX interface straight into the Vector
-// (no DOM, buffers reused): they are the big ones. Result and header lines are
-// small and go through the DOM.
+// (no DOM, buffers reused): they are the big ones. Result lines go through a
+// SAX handler too (no DOM: one std::map per line was most of their cost);
+// header lines (at most one per file) go through the DOM.
 #include <array>
 #include <bit>
 #include <charconv>
@@ -31,19 +32,6 @@ std::string strip_json_prefix(const std::string& what) {
 
 LineError syntax_error(const std::string& what) {
   return {true, "malformed JSON: " + strip_json_prefix(what)};
-}
-
-const char* json_type(const json& j) {
-  switch (j.type()) {
-    case json::value_t::null: return "null";
-    case json::value_t::boolean: return "a boolean";
-    case json::value_t::string: return "a string";
-    case json::value_t::array: return "an array";
-    case json::value_t::object: return "an object";
-    case json::value_t::binary: return "binary";
-    case json::value_t::discarded: return "nothing";
-    default: return "a number";
-  }
 }
 
 // Decimal text of a JSON number to the nearest binary32. nullopt when the
@@ -413,6 +401,247 @@ std::optional<core::Status> status_from_name(std::string_view s) {
   return std::nullopt;
 }
 
+
+// ---- The result SAX handler ---------------------------------------------------
+//
+// Result lines without a DOM: the handler keeps, for each key a result line
+// uses, the last value given (as nlohmann's DOM would: a repeated key
+// replaces the earlier value), as its JSON type and, for strings and the
+// words' elements, its text. It never stops the parse, so malformed JSON
+// anywhere in the line is reported first, as with the DOM; finish() then
+// checks the keys in the DOM version's order with its messages.
+const char* kTypeNull = "null";
+const char* kTypeBoolean = "a boolean";
+const char* kTypeString = "a string";
+const char* kTypeArray = "an array";
+const char* kTypeObject = "an object";
+const char* kTypeBinary = "binary";
+const char* kTypeNumber = "a number";
+
+// A key's value where a string is wanted.
+struct StringSlot {
+  bool present = false;
+  const char* type = nullptr;  // json_type of the value
+  std::string text;            // when a string
+};
+
+// A "words" value: an array of 8 bit-pattern strings, or not.
+struct WordsSlot {
+  bool present = false;
+  const char* type = nullptr;  // json_type of the value
+  std::size_t count = 0;       // elements, when an array
+  // The first 8 elements: the bits, or (a bad element) its json_type and,
+  // when a string, the text.
+  std::array<std::optional<std::uint32_t>, 8> bits{};
+  std::array<const char*, 8> elem_type{};
+  std::array<std::string, 8> elem_text{};
+  void reset(const char* t) {
+    present = true;
+    type = t;
+    count = 0;
+  }
+  void element(const char* t, std::string* str) {
+    if (count < bits.size()) {
+      elem_type[count] = t;
+      bits[count] = str ? parse_bits(*str) : std::nullopt;
+      if (str && !bits[count]) elem_text[count] = *str;
+    }
+    ++count;
+  }
+  std::optional<LineError> get(const std::string& name, core::Words8& dst) const {
+    if (!present) return LineError{false, "missing key " + name};
+    if (type != kTypeArray)
+      return LineError{false, name + " must be an array of 8 bit-pattern strings, got " + type};
+    if (count != dst.size())
+      return LineError{false, name + " has " + std::to_string(count) + " values, needs 8"};
+    for (std::size_t k = 0; k < dst.size(); ++k) {
+      if (!bits[k])
+        return LineError{false, name + "[" + std::to_string(k) + "]: need \"0x\" and exactly 8 hex digits, got " +
+                                    (elem_type[k] == kTypeString ? json_quoted(elem_text[k]) : std::string(elem_type[k]))};
+      dst[k] = core::from_bits(*bits[k]);
+    }
+    return std::nullopt;
+  }
+};
+
+class ResultSax {
+ public:
+  using number_integer_t = json::number_integer_t;
+  using number_unsigned_t = json::number_unsigned_t;
+  using number_float_t = json::number_float_t;
+  using string_t = json::string_t;
+  using binary_t = json::binary_t;
+
+  bool null() { return scalar(kTypeNull, nullptr); }
+  bool boolean(bool) { return scalar(kTypeBoolean, nullptr); }
+  bool number_integer(number_integer_t) { return scalar(kTypeNumber, nullptr); }
+  bool number_unsigned(number_unsigned_t) { return scalar(kTypeNumber, nullptr); }
+  bool number_float(number_float_t, const string_t&) { return scalar(kTypeNumber, nullptr); }
+  bool string(string_t& s) { return scalar(kTypeString, &s); }
+  bool binary(binary_t&) { return scalar(kTypeBinary, nullptr); }
+
+  bool start_object(std::size_t) {
+    if (skip_) return ++skip_, true;
+    switch (mode_) {
+      case Mode::kStart:
+        mode_ = Mode::kTop;
+        object_ = true;
+        return true;
+      case Mode::kTop:
+        if (key_ == Key::kGeometric) {
+          geometric_ = true;
+          geometric_type_ = kTypeObject;
+          geo_words_ = WordsSlot{};
+          mode_ = Mode::kGeometric;
+          return true;
+        }
+        break;
+      default: break;
+    }
+    value(kTypeObject, nullptr);
+    skip_ = 1;
+    return true;
+  }
+  bool end_object() {
+    if (skip_) return --skip_, true;
+    mode_ = mode_ == Mode::kGeometric ? Mode::kTop : Mode::kDone;
+    return true;
+  }
+  bool start_array(std::size_t) {
+    if (skip_) return ++skip_, true;
+    if (WordsSlot* w = words_slot()) {
+      w->reset(kTypeArray);
+      words_in_ = w;
+      parent_ = mode_;
+      mode_ = Mode::kWords;
+      return true;
+    }
+    value(kTypeArray, nullptr);
+    skip_ = 1;
+    return true;
+  }
+  bool end_array() {
+    if (skip_) return --skip_, true;
+    mode_ = parent_;  // only a words array is entered
+    return true;
+  }
+  bool key(string_t& k) {
+    if (skip_) return true;
+    if (mode_ == Mode::kTop) {
+      key_ = k == "id"           ? Key::kId
+             : k == "words"      ? Key::kWords
+             : k == "geometric"  ? Key::kGeometric
+             : k == "status"     ? Key::kStatus
+             : k == "backend"    ? Key::kBackend
+             : k == "profile"    ? Key::kProfile
+             : k == "quadcheck"  ? Key::kQuadcheck
+                                 : Key::kOther;
+    } else {
+      geo_key_words_ = k == "words";
+    }
+    return true;
+  }
+  template <typename Exception>
+  bool parse_error(std::size_t, const std::string&, const Exception& ex) {
+    what_ = ex.what();
+    return false;
+  }
+  const std::string& what() const { return what_; }
+
+  // After a successful parse: the checks of a result line, in order.
+  std::optional<LineError> finish(Result& out) {
+    if (!object_) return semantic("a result line must be a JSON object");
+    if (quadcheck_) return semantic("a provenance header (\"quadcheck\") is allowed only on line 1");
+    if (auto e = get(id_, "id", true, out.id)) return e;
+    if (auto e = top_words_.get("\"words\"", out.words)) return e;
+    out.geometric.reset();
+    if (geometric_) {
+      if (geometric_type_ != kTypeObject)
+        return semantic(std::string("\"geometric\" must be an object, got ") + geometric_type_);
+      core::Words8 gw{};
+      if (auto e = geo_words_.get("\"geometric\".\"words\"", gw)) return e;
+      out.geometric = gw;
+    }
+    std::string status;
+    if (auto e = get(status_, "status", true, status)) return e;
+    const auto st = status_from_name(status);
+    if (!st) return semantic("unknown status " + json_quoted(status));
+    out.status = *st;
+    if (auto e = get(backend_, "backend", true, out.backend)) return e;
+    if (auto e = get(profile_, "profile", false, out.profile)) return e;
+    return std::nullopt;
+  }
+
+ private:
+  enum class Mode : std::uint8_t { kStart, kTop, kGeometric, kWords, kDone };
+  enum class Key : std::uint8_t { kOther, kId, kWords, kGeometric, kStatus, kBackend, kProfile, kQuadcheck };
+
+  static LineError semantic(std::string m) { return {false, std::move(m)}; }
+  static std::optional<LineError> get(StringSlot& slot, const char* key, bool non_empty, std::string& dst) {
+    if (!slot.present) return semantic(std::string("missing key \"") + key + "\"");
+    if (slot.type != kTypeString || (non_empty && slot.text.empty()))
+      return semantic(std::string("\"") + key + "\" must be a " + (non_empty ? "non-empty " : "") + "string, got " +
+                      (slot.type == kTypeString ? "an empty string" : slot.type));
+    dst = std::move(slot.text);
+    return std::nullopt;
+  }
+
+  // The words slot a value at this point fills, if any.
+  WordsSlot* words_slot() {
+    if (mode_ == Mode::kTop && key_ == Key::kWords) return &top_words_;
+    if (mode_ == Mode::kGeometric && geo_key_words_) return &geo_words_;
+    return nullptr;
+  }
+  bool scalar(const char* type, std::string* s) {
+    if (!skip_) value(type, s);
+    return true;
+  }
+  // A value (a scalar, or a container about to be skipped) at this point.
+  void value(const char* type, std::string* s) {
+    switch (mode_) {
+      case Mode::kStart: mode_ = Mode::kDone; return;  // not an object
+      case Mode::kWords: words_in_->element(type, s); return;
+      case Mode::kGeometric:
+        if (geo_key_words_) geo_words_.reset(type);
+        return;
+      case Mode::kDone: return;
+      case Mode::kTop: break;
+    }
+    StringSlot* slot = nullptr;
+    switch (key_) {
+      case Key::kId: slot = &id_; break;
+      case Key::kStatus: slot = &status_; break;
+      case Key::kBackend: slot = &backend_; break;
+      case Key::kProfile: slot = &profile_; break;
+      case Key::kWords: top_words_.reset(type); return;
+      case Key::kGeometric:
+        geometric_ = true;
+        geometric_type_ = type;
+        return;
+      case Key::kQuadcheck: quadcheck_ = true; return;
+      case Key::kOther: return;
+    }
+    slot->present = true;
+    slot->type = type;
+    if (s) slot->text = std::move(*s);
+  }
+
+  Mode mode_ = Mode::kStart;
+  Mode parent_ = Mode::kTop;  // the mode a words array returns to
+  Key key_ = Key::kOther;
+  bool geo_key_words_ = false;
+  std::size_t skip_ = 0;  // nesting depth inside a value that is skipped
+  bool object_ = false;
+  bool quadcheck_ = false;
+  StringSlot id_, status_, backend_, profile_;
+  WordsSlot top_words_;
+  WordsSlot* words_in_ = nullptr;
+  bool geometric_ = false;
+  const char* geometric_type_ = nullptr;
+  WordsSlot geo_words_;
+  std::string what_;
+};
+
 }  // namespace
 
 std::string json_quoted(std::string_view s) {
@@ -433,55 +662,14 @@ std::optional<LineError> parse_vector(std::string_view text, Vector& out) {
 }
 
 std::optional<LineError> parse_result(std::string_view text, Result& out) {
-  json j;
-  if (auto e = dom_parse(text, j)) return e;
-  if (!j.is_object()) return semantic("a result line must be a JSON object");
-  if (j.contains("quadcheck"))
-    return semantic("a provenance header (\"quadcheck\") is allowed only on line 1");
-  auto get_string = [&](const char* key, bool non_empty, std::string& dst) -> std::optional<LineError> {
-    const auto it = j.find(key);
-    if (it == j.end()) return semantic(std::string("missing key \"") + key + "\"");
-    if (!it->is_string() || (non_empty && it->get_ref<const std::string&>().empty()))
-      return semantic(std::string("\"") + key + "\" must be a " + (non_empty ? "non-empty " : "") +
-                      "string, got " + (it->is_string() ? "an empty string" : json_type(*it)));
-    dst = it->get<std::string>();
-    return std::nullopt;
-  };
-  if (auto e = get_string("id", true, out.id)) return e;
-  // `words` of the object o into dst; `name` is the key path for messages.
-  auto get_words = [](const json& o, const std::string& name, core::Words8& dst) -> std::optional<LineError> {
-    const auto w = o.find("words");
-    if (w == o.end()) return semantic("missing key " + name);
-    if (!w->is_array()) return semantic(name + " must be an array of 8 bit-pattern strings, got " + json_type(*w));
-    if (w->size() != dst.size()) return semantic(name + " has " + std::to_string(w->size()) + " values, needs 8");
-    for (std::size_t k = 0; k < dst.size(); ++k) {
-      const auto& x = (*w)[k];
-      std::optional<std::uint32_t> u;
-      if (x.is_string()) u = parse_bits(x.get_ref<const std::string&>());
-      if (!u)
-        return semantic(name + "[" + std::to_string(k) + "]: need \"0x\" and exactly 8 hex digits, got " +
-                        (x.is_string() ? json_quoted(x.get_ref<const std::string&>()) : std::string(json_type(x))));
-      dst[k] = core::from_bits(*u);
-    }
-    return std::nullopt;
-  };
-  if (auto e = get_words(j, "\"words\"", out.words)) return e;
-  // Optional second word set (reference (b) from `eval --backend oracle`).
-  out.geometric.reset();
-  if (const auto g = j.find("geometric"); g != j.end()) {
-    if (!g->is_object()) return semantic(std::string("\"geometric\" must be an object, got ") + json_type(*g));
-    core::Words8 gw{};
-    if (auto e = get_words(*g, "\"geometric\".\"words\"", gw)) return e;
-    out.geometric = gw;
+  ResultSax sax;
+  try {
+    if (!json::sax_parse(text.begin(), text.end(), &sax, json::input_format_t::json, true))
+      return syntax_error(sax.what());
+  } catch (const json::exception& e) {
+    return syntax_error(e.what());
   }
-  std::string status;
-  if (auto e = get_string("status", true, status)) return e;
-  const auto st = status_from_name(status);
-  if (!st) return semantic("unknown status " + json_quoted(status));
-  out.status = *st;
-  if (auto e = get_string("backend", true, out.backend)) return e;
-  if (auto e = get_string("profile", false, out.profile)) return e;
-  return std::nullopt;
+  return sax.finish(out);
 }
 
 bool looks_like_header(std::string_view text) {
