@@ -4,7 +4,11 @@
 // Feeds: a byte choosing the core profile (the five presets and variants of
 // their options, vectors/from_bytes.hpp pick_profile), then one vector from the
 // shared builder (raw bit patterns or structured degenerate cases), at most
-// 4 quadrics so that the exact checks stay fast.
+// 4 quadrics so that the exact checks stay fast. QUADCHECK_FUZZ_MAX_QUADS=N
+// (1..50) in the environment allows up to N, the kernel's 50 at most (the
+// throughput on 50-quadric inputs, docs/fuzzing.md). The count byte is read
+// modulo N + 1, so the same bytes are other vectors under another N: the
+// checked-in seeds and regression inputs are meant for the default 4.
 //
 // Asserts (abort on failure), with the core model's own words as the result:
 //  * oracle::judge never gives UNEXPLAINED (class, rounding or geometry), the
@@ -25,10 +29,12 @@
 // ulp distance of each decision to its threshold). With
 // QUADCHECK_FUZZ_REPORT=1 each input prints "quadcheck-fuzz: class <name>"
 // (the nightly job records when each class was first reached).
+#include <charconv>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <string>
 
@@ -48,7 +54,24 @@ namespace oracle = quadcheck::oracle;
 using oracle::Class;
 
 constexpr const char* kTarget = "fuzz_oracle_judge";
-constexpr std::size_t kMaxQuads = 4;
+constexpr std::size_t kDefaultMaxQuads = 4;
+
+std::size_t max_quads() {
+  static const std::size_t n = [] {
+    const char* e = std::getenv("QUADCHECK_FUZZ_MAX_QUADS");
+    if (!e || !*e) return kDefaultMaxQuads;
+    unsigned long v = 0;
+    const char* end = e + std::strlen(e);
+    const auto r = std::from_chars(e, end, v);
+    if (r.ec != std::errc{} || r.ptr != end || v < 1 || v > core::layout::kMaxQuads) {
+      std::fprintf(stderr, "%s: QUADCHECK_FUZZ_MAX_QUADS must be an integer from 1 to %zu, got \"%s\"\n", kTarget,
+                   core::layout::kMaxQuads, e);
+      std::_Exit(2);  // not exit(): libFuzzer would turn an exit into a crash report, status 77
+    }
+    return static_cast<std::size_t>(v);
+  }();
+  return n;
+}
 
 #ifdef QUADCHECK_LIBFUZZER
 // Extra feedback: the class, the rounding and geometry components, and the
@@ -128,7 +151,7 @@ std::string field_failures(const oracle::BoundsCheck& c) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   qb::Bytes in(data, size);
   const core::Profile prof = qb::pick_profile(in);
-  const quadcheck::vectors::Vector v = qb::build_vector(in, kMaxQuads);
+  const quadcheck::vectors::Vector v = qb::build_vector(in, max_quads());
 
   core::Trace tr;
   const core::Output out = core::evaluate(v.input(), prof, &tr);
@@ -185,5 +208,5 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 namespace {
 void read_prefix(qb::Bytes& in) { (void)qb::pick_profile(in); }
 }  // namespace
-QUADCHECK_FUZZ_CUSTOM_MUTATOR(kMaxQuads, read_prefix)
+QUADCHECK_FUZZ_CUSTOM_MUTATOR(max_quads(), read_prefix)
 #endif
