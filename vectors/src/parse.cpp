@@ -65,13 +65,17 @@ constexpr const char* field_name(Field f) {
   return "";
 }
 
-class VectorSax {
- public:
+// The types nlohmann's sax_parse asks a handler for.
+struct SaxTypes {
   using number_integer_t = json::number_integer_t;
   using number_unsigned_t = json::number_unsigned_t;
   using number_float_t = json::number_float_t;
   using string_t = json::string_t;
   using binary_t = json::binary_t;
+};
+
+class VectorSax : public SaxTypes {
+ public:
 
   explicit VectorSax(Vector& v) : v_(v) {
     v_.id.clear();
@@ -464,13 +468,8 @@ struct WordsSlot {
   }
 };
 
-class ResultSax {
+class ResultSax : public SaxTypes {
  public:
-  using number_integer_t = json::number_integer_t;
-  using number_unsigned_t = json::number_unsigned_t;
-  using number_float_t = json::number_float_t;
-  using string_t = json::string_t;
-  using binary_t = json::binary_t;
 
   bool null() { return scalar(kTypeNull, nullptr); }
   bool boolean(bool) { return scalar(kTypeBoolean, nullptr); }
