@@ -19,7 +19,7 @@
 //    certifies, the kernel takes `A == 0` or `disc < 0`.
 //  * the second bound, cannot_beat (core/skip.hpp): walking each ray's
 //    scan on the kernel's trace, for every quadric it certifies against the
-//    best so far, neither root is below that best.
+//    best so far, the quadric's t_finals[x] is 0 or not below that best.
 // Seeds (corpus/batch_diff/): the kernel_diff seeds, each behind one
 // profile byte (0-7: the five presets and the three kinds of variant).
 #include <cstddef>
@@ -125,10 +125,10 @@ void check_cannot_beat(const core::Profile& p, const quadcheck::vectors::Vector&
     for (std::int32_t x = 0; x < call.num_quads; ++x) {
       const core::QuadTrace& t = tr.quads[static_cast<std::size_t>(x)];
       if (t.branch != core::Branch::kAZero && t.branch != core::Branch::kDiscNegative &&
-          core::cannot_beat_scalar(2.0F * t.A, t.B, t.disc, best) && (t.t0 < best || t.t1 < best))
+          core::cannot_beat_scalar(2.0F * t.A, t.B, t.disc, best) && t.t_final != 0 && t.t_final < best)
         qf::fail(kTarget, "cannot_beat certified quadric " + std::to_string(x) + " for ray " + std::to_string(i) +
                               " against " + std::to_string(best) + " under " + core::to_spec(p) +
-                              ", but a root is below it\n  vector " + qb::describe(v));
+                              ", but its candidate t is below it\n  vector " + qb::describe(v));
       if (t.t_final < best && t.t_final != 0) best = t.t_final;  // the scan's update
     }
   }

@@ -286,11 +286,12 @@ rc::Gen<float> gen_best_near(float t) {
 }  // namespace
 
 // The bound itself: wherever cannot_beat certifies a quadric against a best
-// t, neither of the kernel's roots is below it (so the scan's strict `<`
-// cannot take it), under every profile; on grazing rays (near a double
-// root, where ds is least accurate), family, scaled and raw-bit vectors,
-// with bests a few ulps around the smaller root.
-QC_PROP(Skip, CannotBeatMeansNoRootBelowBest, 3000, ()) {
+// t, the kernel's t_finals[x] is 0 or >= best (so the scan's strict `<`
+// cannot take it), under every profile, and without FTZ neither root is
+// below best; on grazing rays (near a double root, where ds is least
+// accurate), family, scaled and raw-bit vectors, with bests a few ulps
+// around the smaller root.
+QC_PROP(Skip, CannotBeatMeansTheScanCannotTakeIt, 3000, ()) {
   const core::Profile p = *gen_profile();
   core::Ray ray;
   std::vector<qv::Coeffs> quads;
@@ -315,8 +316,11 @@ QC_PROP(Skip, CannotBeatMeansNoRootBelowBest, 3000, ()) {
       ++certified_count;
       RC_LOG() << "certified against " << hex(best) << ", roots " << hex(t.t0) << " " << hex(t.t1) << " (A "
                << hex(t.A) << " B " << hex(t.B) << " disc " << hex(t.disc) << ") under " << core::to_spec(p) << "\n";
-      RC_ASSERT(!(t.t0 < best));
-      RC_ASSERT(!(t.t1 < best));
+      RC_ASSERT(t.t_final == 0 || !(t.t_final < best));
+      if (p.sub == core::Subnormals::kIeee) {
+        RC_ASSERT(!(t.t0 < best));
+        RC_ASSERT(!(t.t1 < best));
+      }
     }
   }
   RC_CLASSIFY(certified_count > 0, "certified");

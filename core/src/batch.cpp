@@ -336,11 +336,11 @@ void Shared(const float* scene, const float* chost, const float* skip, int beat,
 // lane's count), `ray`: six arrays of L, `nq`: each lane's num_quads, `n`
 // the largest. Writes L entries of idx_out and words 0-6 to words_out[k * L + l].
 // With `beat`, a quadric's roots are not computed where no lane can win with
-// them (NoneCanWin).
+// them (NoneCanWin); returns the lane-quadric tests so left out.
 template <bool kFtz>
-HWY_INLINE void StagedImpl(const float* stage, const float* ray, const std::int32_t* nq, int n, int beat,
-                           float below_f, float above_f, int lp64, std::uint32_t beyond,
-                           std::int32_t* idx_out, float* words_out) {
+HWY_INLINE std::uint64_t StagedImpl(const float* stage, const float* ray, const std::int32_t* nq, int n, int beat,
+                                    float below_f, float above_f, int lp64, std::uint32_t beyond,
+                                    std::int32_t* idx_out, float* words_out) {
   const DF d;
   const DI di;
   const std::size_t L = hn::Lanes(d);
@@ -351,8 +351,10 @@ HWY_INLINE void StagedImpl(const float* stage, const float* ray, const std::int3
   const VI counts = hn::LoadU(di, nq);
   VF best = hn::Set(d, kInitialTFinal);
   VI index = hn::Set(di, -1);
-  bool all_hit = false;  // as in SharedImpl
+  // As in SharedImpl; a lane whose quadrics are all done counts as hit.
+  bool all_hit = false;
   unsigned computed = 0;
+  std::uint64_t beaten = 0;
   for (int x = 0; x < n; ++x) {
     const float* s = stage + static_cast<std::size_t>(x) * 10 * L;
     std::array<VF, layout::kCoeffsPerQuad> k;
@@ -360,23 +362,30 @@ HWY_INLINE void StagedImpl(const float* stage, const float* ray, const std::int3
     const Quad q = quad_terms<VOps<kFtz>>(k);
     const MF valid = hn::RebindMask(d, hn::Lt(hn::Set(di, x), counts));
     const Abc abc = AbcOf<kFtz, false>(q, r, hn::Zero(d));
-    if (all_hit && NoneCanWin(abc, best, valid)) continue;
+    if (all_hit && NoneCanWin(abc, best, valid)) {
+      beaten += hn::CountTrue(d, valid);
+      continue;
+    }
     Scan(Roots<kFtz>(abc, below, above), valid, x, best, index);
-    if (beat && !all_hit && (++computed & 3) == 1)
-      all_hit = hn::AllTrue(d, hn::Lt(best, hn::Set(d, kInitialTFinal)));
+    if (beat && !all_hit && (++computed & 3) == 1) {
+      const MF done = hn::RebindMask(d, hn::Lt(counts, hn::Set(di, x + 2)));  // no quadric after x
+      all_hit = hn::AllTrue(d, hn::Or(done, hn::Lt(best, hn::Set(d, kInitialTFinal))));
+    }
   }
   hn::StoreU(index, di, idx_out);
-  if (hn::AllTrue(di, hn::Lt(index, hn::Zero(di)))) return;
+  if (hn::AllTrue(di, hn::Lt(index, hn::Zero(di)))) return beaten;
   // stage[(x * 10 + k) * L + l]
   const VI at = hn::Add(hn::Mul(hn::Max(index, hn::Zero(di)), hn::Set(di, static_cast<int>(10 * L))),
                         hn::Iota(di, 0));
   VF w[10];
   for (std::size_t k = 0; k < 10; ++k) w[k] = hn::GatherIndex(d, stage + k * L, at);
   Hit<kFtz>(best, r, w, lp64, beyond, words_out, L);
+  return beaten;
 }
 
-void Staged(const float* stage, const float* ray, const std::int32_t* nq, int n, int beat, int ftz, float below,
-            float above, int lp64, std::uint32_t beyond, std::int32_t* idx_out, float* words_out) {
+std::uint64_t Staged(const float* stage, const float* ray, const std::int32_t* nq, int n, int beat, int ftz,
+                     float below, float above, int lp64, std::uint32_t beyond, std::int32_t* idx_out,
+                     float* words_out) {
   if (ftz) return StagedImpl<true>(stage, ray, nq, n, beat, below, above, lp64, beyond, idx_out, words_out);
   return StagedImpl<false>(stage, ray, nq, n, beat, below, above, lp64, beyond, idx_out, words_out);
 }
@@ -586,7 +595,8 @@ void rays_impl(const Words8& out_init, std::int32_t num_quads, std::span<const f
 }
 
 // Calls with quadrics of their own (every one status_ok), lane by lane.
-void staged_impl(std::span<const KernelInput* const> in, const Profile& prof, Output* const* out, bool beat) {
+void staged_impl(std::span<const KernelInput* const> in, const Profile& prof, Output* const* out, bool beat,
+                 BatchStats* stats) {
   Scratch& sc = scratch();
   const std::size_t L = HWY_DYNAMIC_DISPATCH(batch_simd::LaneCount)();
   sc.stage.resize(layout::kMaxQuads * layout::kCoeffsPerQuad * L);
@@ -616,11 +626,18 @@ void staged_impl(std::span<const KernelInput* const> in, const Profile& prof, Ou
             sc.stage[(static_cast<std::size_t>(x) * layout::kCoeffsPerQuad + j) * L + l] =
                 x < sc.nq[l] ? A::load(k.coeffs[static_cast<std::size_t>(x) * layout::kCoeffsPerQuad + j]) : 0.0F;
       }
-      ftz_checked(prof.sub == Subnormals::kFlushToZero, true, [&](int flush) {
-        HWY_DYNAMIC_DISPATCH(batch_simd::Staged)
-        (sc.stage.data(), sc.lane_ray.data(), sc.nq.data(), n, beat ? 1 : 0, flush, below_threshold(prof.eps), kEpsilonAsFloat,
-         prof.read == InvSqrtRead::kLp64 ? 1 : 0, prof.beyond, sc.index.data(), sc.words.data());
+      std::uint64_t beaten = 0;  // of the run that stands
+      const bool flushed = ftz_checked(prof.sub == Subnormals::kFlushToZero, true, [&](int flush) {
+        beaten = HWY_DYNAMIC_DISPATCH(batch_simd::Staged)(
+            sc.stage.data(), sc.lane_ray.data(), sc.nq.data(), n, beat ? 1 : 0, flush, below_threshold(prof.eps),
+            kEpsilonAsFloat, prof.read == InvSqrtRead::kLp64 ? 1 : 0, prof.beyond, sc.index.data(), sc.words.data());
       }, [&] { return any_subnormal_word(sc.words.data(), L, sc.index.data(), L); });
+      if (stats) {
+        const std::size_t live = std::min(L, in.size() - c0);
+        for (std::size_t l = 0; l < live; ++l) stats->tests += static_cast<std::uint64_t>(sc.nq[l]);
+        if (flushed) stats->flushed += live;
+        stats->beaten += beaten;
+      }
       for (std::size_t l = 0; l < L && c0 + l < in.size(); ++l)
         *out[c0 + l] = finish(*in[c0 + l], sc.index[l], [&](std::size_t k) { return sc.words[k * L + l]; }, prof);
     }
@@ -640,7 +657,7 @@ bool same_scene(const KernelInput& a, const KernelInput& b) {
 constexpr std::size_t kMinSharedRun = 4;
 
 void batch_impl(std::span<const KernelInput> in, const Profile& prof, std::span<Output> out,
-                const BatchOptions& opt) {
+                const BatchOptions& opt, BatchStats* stats) {
   std::vector<const KernelInput*> staged;
   std::vector<Output*> staged_out;
   std::vector<Ray> rays;
@@ -653,7 +670,7 @@ void batch_impl(std::span<const KernelInput> in, const Profile& prof, std::span<
       rays.clear();
       for (std::size_t k = i; k < j; ++k) rays.push_back(in[k].ray);
       // The run's own coefficient span is the first call's; the others are equal.
-      rays_impl(in[i].out_init, in[i].num_quads, in[i].coeffs, rays, prof, out.subspan(i, j - i), opt, nullptr);
+      rays_impl(in[i].out_init, in[i].num_quads, in[i].coeffs, rays, prof, out.subspan(i, j - i), opt, stats);
     } else {
       for (std::size_t k = i; k < j; ++k) {
         staged.push_back(&in[k]);
@@ -662,7 +679,7 @@ void batch_impl(std::span<const KernelInput> in, const Profile& prof, std::span<
     }
     i = j;
   }
-  if (!staged.empty()) staged_impl(staged, prof, staged_out.data(), opt.beat);
+  if (!staged.empty()) staged_impl(staged, prof, staged_out.data(), opt.beat, stats);
 }
 
 }  // namespace
@@ -674,20 +691,31 @@ void evaluate_rays(const Words8& out_init, std::int32_t num_quads, std::span<con
 }
 
 void evaluate_batch(std::span<const KernelInput> in, const Profile& prof, std::span<Output> out) {
-  batch_impl(in, prof, out.first(in.size()), {});
+  batch_impl(in, prof, out.first(in.size()), {}, nullptr);
 }
 
 void evaluate_batch(std::span<const KernelInput> in, const Profile& prof, std::span<Output> out,
-                    unsigned threads, const BatchOptions& opt) {
+                    unsigned threads, const BatchOptions& opt, BatchStats* stats) {
   threads = std::max(1u, threads);
   const std::size_t share = (in.size() + threads - 1) / threads;
-  if (threads == 1 || in.size() < 2 * kMaxLanes) return batch_impl(in, prof, out.first(in.size()), opt);
+  if (threads == 1 || in.size() < 2 * kMaxLanes) return batch_impl(in, prof, out.first(in.size()), opt, stats);
   std::vector<std::thread> pool;
-  for (std::size_t first = 0; first < in.size(); first += share) {
+  std::vector<BatchStats> part(threads);
+  std::size_t t = 0;
+  for (std::size_t first = 0; first < in.size(); first += share, ++t) {
     const std::size_t n = std::min(share, in.size() - first);
-    pool.emplace_back([=] { batch_impl(in.subspan(first, n), prof, out.subspan(first, n), opt); });
+    BatchStats* ps = stats ? &part[t] : nullptr;
+    pool.emplace_back([=] { batch_impl(in.subspan(first, n), prof, out.subspan(first, n), opt, ps); });
   }
-  for (auto& t : pool) t.join();
+  for (auto& th : pool) th.join();
+  if (stats)
+    for (const BatchStats& p : part) {
+      stats->tests += p.tests;
+      stats->hoisted += p.hoisted;
+      stats->flushed += p.flushed;
+      stats->skipped += p.skipped;
+      stats->beaten += p.beaten;
+    }
 }
 
 const char* batch_target() { return hwy::TargetName(HWY_DYNAMIC_DISPATCH(batch_simd::Target)()); }

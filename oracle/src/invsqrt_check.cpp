@@ -805,14 +805,15 @@ struct Worker {
 
   // A row of NaN inputs (biased exponent 255, mantissas m_lo.. m_lo+n-1, all
   // nonzero), every variant: what evaluating the model and note<V> input by
-  // input would do, done once per variant. It rests on a fact of the model,
-  // checked on all 2^24 NaN encodings by the unit test
-  // InvSqrtNan.NanInputsGiveTheQuietInputOrTheCanonicalNan: for a NaN x,
-  // calcInvSqRoot's estimate y0 is never a NaN (its exponent field is not
-  // all ones), so each of the Newton step's operations has exactly one NaN
-  // operand, the one carried from x * 0.5: every variant returns x quieted
-  // (x | quiet bit) under the x86 rule and the canonical NaN under the
-  // canonical one. So each input is in the NaN output class with the
+  // input would do, done once per variant. It rests on a fact of the model:
+  // every variant returns a NaN x quieted (x | quiet bit) under the x86 rule
+  // and the canonical NaN under the canonical one (the unit test
+  // InvSqrtNan.NanInputsGiveTheQuietInputOrTheCanonicalNan checks these
+  // outputs on all 2^24 - 2 NaN encodings). Why: the estimate y0 of a NaN x
+  // is never a NaN (the magic constant minus half of x's bits has an
+  // exponent field below all ones), so each of the Newton step's operations
+  // has exactly one NaN operand, the one carried from x * 0.5; and as y0 is
+  // no NaN, nan_relation's "quiet estimate" case cannot arise. So each input is in the NaN output class with the
   // relation "quiet input" (and "canonical" for the canonical rule); the
   // outputs x | quiet increase with x within a row (a row never spans the
   // quiet bit), so the row's first input has the least and its last the

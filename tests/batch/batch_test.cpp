@@ -156,7 +156,8 @@ TEST(Batch, ThreadsAndHoisting) {
 // and disc because its roots cannot beat t = 5 (BatchStats::beaten); the
 // words equal the scalar model's, and those without skipping, under every
 // profile corner and target. With the front sphere last, the others come
-// first and nothing is beaten: the same words again.
+// first and fewer than one test per ray is beaten: the same words again.
+// And the staged path (calls with quadrics of their own) beats most tests.
 TEST_F(Targets, HiddenQuadricsCannotBeatTheNearestHit) {
   std::vector<float> coeffs{1, 0, 0, 0, 1, 0, 0, 1, -10, 75};  // centre (0, 0, 10), radius 5
   for (int k = 0; k < 49; ++k) {
@@ -184,6 +185,8 @@ TEST_F(Targets, HiddenQuadricsCannotBeatTheNearestHit) {
         if (order == 0) {
           EXPECT_GE(st.beaten, rays.size() * 42) << qc::to_spec(p);
           EXPECT_EQ(st.skipped + st.beaten, rear) << qc::to_spec(p) << " target " << qc::batch_target();
+        } else {  // the near spheres come last: fewer than one test per ray is beaten
+          EXPECT_LT(st.beaten, rays.size()) << qc::to_spec(p) << " target " << qc::batch_target();
         }
         for (std::size_t i = 0; i < rays.size(); ++i) {
           const qc::Output want = qc::evaluate(qc::KernelInput{{}, rays[i], 50, c}, p);
@@ -192,6 +195,28 @@ TEST_F(Targets, HiddenQuadricsCannotBeatTheNearestHit) {
           ASSERT_EQ(hex_words(off[i]), hex_words(want)) << qc::to_spec(p) << " ray " << i << " order " << order;
         }
       }
+    // The staged path: the same rays as calls of their own, the scene and
+    // its mirror image (x -> -x) taking turns so that no two neighbours
+    // share a scene; 0-49 quadrics each (a lane whose quadrics are done
+    // counts as hit).
+    std::vector<float> mirrored = coeffs;
+    for (std::size_t x = 0; x < 50; ++x) mirrored[x * 10 + 3] = -mirrored[x * 10 + 3];  // d: the x-linear term
+    std::vector<qc::KernelInput> calls;
+    for (std::size_t i = 0; i < rays.size(); ++i)
+      calls.push_back(qc::KernelInput{{}, rays[i], static_cast<std::int32_t>(i % 7 == 6 ? i % 50 : 50),
+                                      i % 2 ? mirrored : coeffs});
+    for (const auto& p : profile_corners()) {
+      std::vector<qc::Output> on(calls.size()), off(calls.size());
+      qc::BatchStats st;
+      qc::evaluate_batch(calls, p, on, 1, {}, &st);
+      qc::evaluate_batch(calls, p, off, 1, qc::BatchOptions{true, true, false, false});
+      EXPECT_GT(st.beaten, st.tests / 2) << qc::to_spec(p) << " target " << qc::batch_target();
+      for (std::size_t i = 0; i < calls.size(); ++i) {
+        const qc::Output want = qc::evaluate(calls[i], p);
+        ASSERT_EQ(hex_words(on[i]), hex_words(want)) << qc::to_spec(p) << " staged call " << i;
+        ASSERT_EQ(hex_words(off[i]), hex_words(want)) << qc::to_spec(p) << " staged call " << i;
+      }
+    }
   }
 }
 

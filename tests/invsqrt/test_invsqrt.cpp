@@ -148,8 +148,8 @@ TEST(InvSqrtSampled, OddIsNegatedEvenAndInt32IsLp64BySign) {
 }
 
 // The fact `quadcheck invsqrt` accounts NaN rows by (Worker::nan_row), on
-// every NaN encoding (2^24) under the six profiles: x86 NaN rule, the input
-// quieted; canonical rule, the canonical NaN.
+// every NaN encoding (2^24 - 2) under the six profiles: x86 NaN rule, the
+// input quieted; canonical rule, the canonical NaN.
 TEST(InvSqrtNan, NanInputsGiveTheQuietInputOrTheCanonicalNan) {
   std::uint64_t checked = 0;
   for (const iv::ProfileId& p : all_profiles())

@@ -85,9 +85,11 @@ void evaluate_batch(std::span<const KernelInput> in, const Profile& prof, std::s
 
 // The same on `threads` threads (>= 1), each taking a contiguous share; the
 // result does not depend on the number of threads, nor on `opt` (its hoist
-// and skip apply to the runs that go through evaluate_rays).
+// and skip apply to the runs that go through evaluate_rays, beat to both
+// paths). `stats`, when given, receives the counts of both paths (for the
+// staged calls: tests, flushed calls and beaten tests).
 void evaluate_batch(std::span<const KernelInput> in, const Profile& prof, std::span<Output> out,
-                    unsigned threads, const BatchOptions& opt = {});
+                    unsigned threads, const BatchOptions& opt = {}, BatchStats* stats = nullptr);
 
 // The SIMD target dispatch chose on this CPU ("AVX3", "AVX2", "EMU128", ...).
 const char* batch_target();

@@ -202,8 +202,10 @@ struct BeatScalarOps {
   static bool both(bool x, bool y) { return x && y; }
 };
 
-// For one quadric and lane, in floats: true only if neither of the kernel's
-// roots (from these two_a, B, disc) is below `best` (a positive float).
+// For one quadric and lane, in floats: true only if the kernel's
+// t_finals[x] from these two_a, B and disc is 0 or >= `best` (a positive
+// float), so that the scan cannot take it; without FTZ, only if neither
+// root is below `best`.
 inline bool cannot_beat_scalar(float two_a, float b, float disc, float best) {
   return cannot_beat<BeatScalarOps>(two_a, b, disc, best);
 }
