@@ -171,6 +171,21 @@ BENCHMARK_CAPTURE(BM_Batch50NoHoist, hw_ftz, "hw-ftz");
 void BM_Batch50Flushing(benchmark::State& state, const char* profile_name) { batch50(state, profile_name, true, false); }
 BENCHMARK_CAPTURE(BM_Batch50Flushing, hw_ftz, "hw-ftz");
 
+// The 20x20 camera image through 50 quadrics `coeffs` under `intended`
+// with `opt`: tests/s and the skip counters.
+void camera50(benchmark::State& state, const std::vector<float>& coeffs, const qc::BatchOptions& opt) {
+  const auto rays = camera(20, 20);
+  std::vector<qc::Output> out(rays.size());
+  qc::BatchStats st;
+  for (auto _ : state) {
+    qc::evaluate_rays({}, 50, coeffs, rays, qc::Profile{}, out, opt, &st);
+    benchmark::DoNotOptimize(out.data());
+  }
+  const double tests = static_cast<double>(state.iterations()) * static_cast<double>(rays.size()) * 50;
+  state.counters["tests/s"] = benchmark::Counter(tests, benchmark::Counter::kIsRate);
+  skip_counters(state, st);
+}
+
 // The cost of the skip test alone: the 50-quadric scene moved 100 units to
 // the side, out of every ray's way (skipped = 1), with and without skipping.
 void BM_Batch50Aside(benchmark::State& state) {
@@ -181,17 +196,7 @@ void BM_Batch50Aside(benchmark::State& state) {
     c[qc::layout::kJ] = static_cast<float>(c[qc::layout::kJ] - 200 * d + 1e4 * a);
     c[qc::layout::kD] = static_cast<float>(d - 100 * a);
   }
-  const auto rays = camera(20, 20);
-  std::vector<qc::Output> out(rays.size());
-  qc::BatchStats st;
-  const qc::BatchOptions opt{true, true, state.range(0) != 0, state.range(0) != 0};
-  for (auto _ : state) {
-    qc::evaluate_rays({}, 50, coeffs, rays, qc::Profile{}, out, opt, &st);
-    benchmark::DoNotOptimize(out.data());
-  }
-  const double tests = static_cast<double>(state.iterations()) * static_cast<double>(rays.size()) * 50;
-  state.counters["tests/s"] = benchmark::Counter(tests, benchmark::Counter::kIsRate);
-  skip_counters(state, st);
+  camera50(state, coeffs, qc::BatchOptions{true, true, state.range(0) != 0, state.range(0) != 0});
 }
 BENCHMARK(BM_Batch50Aside)->Arg(1)->Arg(0);
 
@@ -207,17 +212,7 @@ void BM_Batch50Hidden(benchmark::State& state) {
     const float cz = 30.0F + static_cast<float>(k);
     for (float w : {1.0F, 0.0F, 0.0F, 0.0F, 1.0F, 0.0F, 0.0F, 1.0F, -cz, 0.4375F * cz * cz}) coeffs.push_back(w);
   }
-  const auto rays = camera(20, 20);
-  std::vector<qc::Output> out(rays.size());
-  qc::BatchStats st;
-  const qc::BatchOptions opt{true, true, state.range(0) != 0, state.range(1) != 0};
-  for (auto _ : state) {
-    qc::evaluate_rays({}, 50, coeffs, rays, qc::Profile{}, out, opt, &st);
-    benchmark::DoNotOptimize(out.data());
-  }
-  const double tests = static_cast<double>(state.iterations()) * static_cast<double>(rays.size()) * 50;
-  state.counters["tests/s"] = benchmark::Counter(tests, benchmark::Counter::kIsRate);
-  skip_counters(state, st);
+  camera50(state, coeffs, qc::BatchOptions{true, true, state.range(0) != 0, state.range(1) != 0});
 }
 BENCHMARK(BM_Batch50Hidden)->ArgsProduct({{1, 0}, {1, 0}});
 

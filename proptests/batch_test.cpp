@@ -214,6 +214,20 @@ bool certified(const qv::Coeffs& q, const core::Ray& r, const core::Profile& p) 
   });
 }
 
+// A ray and its quadrics for the bounds' own properties: half of them a
+// sphere and a ray grazing it (2^-4 to 2^-40 of the tangent's angle either
+// side), half any vector of gen_any_vector.
+rc::Gen<std::pair<core::Ray, std::vector<qv::Coeffs>>> gen_bound_case() {
+  return rc::gen::exec([] {
+    if (*rc::gen::inRange(0, 2) == 0) {
+      const Grazing g = *gen_grazing();
+      return std::pair{g.ray, std::vector<qv::Coeffs>{g.quad}};
+    }
+    const qv::Vector v = *gen_any_vector();
+    return std::pair{v.ray, v.quads};
+  });
+}
+
 }  // namespace
 
 // The bound itself: wherever skip_certified says skip, the kernel's float
@@ -222,17 +236,7 @@ bool certified(const qv::Coeffs& q, const core::Ray& r, const core::Profile& p) 
 // its angle), family vectors, scaled and raw-bit vectors.
 QC_PROP(Skip, CertifiedMeansTheKernelContinues, 3000, ()) {
   const core::Profile p = *gen_profile();
-  core::Ray ray;
-  std::vector<qv::Coeffs> quads;
-  if (*rc::gen::inRange(0, 2) == 0) {
-    const Grazing g = *gen_grazing();
-    ray = g.ray;
-    quads = {g.quad};
-  } else {
-    const qv::Vector v = *gen_any_vector();
-    ray = v.ray;
-    quads = v.quads;
-  }
+  const auto [ray, quads] = *gen_bound_case();
   int skips = 0;
   for (const auto& q : quads) {
     if (!certified(q, ray, p)) continue;
@@ -293,17 +297,7 @@ rc::Gen<float> gen_best_near(float t) {
 // around the smaller root.
 QC_PROP(Skip, CannotBeatMeansTheScanCannotTakeIt, 3000, ()) {
   const core::Profile p = *gen_profile();
-  core::Ray ray;
-  std::vector<qv::Coeffs> quads;
-  if (*rc::gen::inRange(0, 2) == 0) {
-    const Grazing g = *gen_grazing();
-    ray = g.ray;
-    quads = {g.quad};
-  } else {
-    const qv::Vector v = *gen_any_vector();
-    ray = v.ray;
-    quads = v.quads;
-  }
+  const auto [ray, quads] = *gen_bound_case();
   int certified_count = 0;
   for (const auto& q : quads) {
     const core::QuadTrace t = kernel_trace(q, ray, p);
