@@ -93,12 +93,8 @@ struct VOps {
 // IEEE lane operations: the bounds cover their rounding and underflow,
 // flushed or not.
 #include "quadcheck/core/skip_tests.inc"
-struct LaneOps {
-  static HWY_INLINE VF mul(VF x, VF y) { return hn::Mul(x, y); }
-  static HWY_INLINE VF add(VF x, VF y) { return hn::Add(x, y); }
-  static HWY_INLINE VF sub(VF x, VF y) { return hn::Sub(x, y); }
+struct LaneOps : VOps<false> {  // mul, add, sub, neg: IEEE, unflushed
   static HWY_INLINE VF abs(VF x) { return hn::Abs(x); }
-  static HWY_INLINE VF neg(VF x) { return hn::Neg(x); }
   static HWY_INLINE VF flip_sign(VF x, VF s) { return hn::Xor(x, hn::And(s, hn::SignBit(DF()))); }
   static HWY_INLINE VF next_up(VF x) { return step(x, 1u); }
   static HWY_INLINE VF next_down(VF x) { return step(x, ~0u); }
@@ -106,7 +102,7 @@ struct LaneOps {
   static HWY_INLINE MF gt_zero(VF x) { return hn::Gt(x, hn::Zero(DF())); }
   static HWY_INLINE MF lt_inf(VF x) { return hn::Lt(x, hn::Inf(DF())); }
   static HWY_INLINE MF both(MF x, MF y) { return hn::And(x, y); }
-  // the bits plus k modulo 2^32, as BeatScalarOps' unsigned arithmetic
+  // the bits plus k modulo 2^32, as SkipScalarOps' unsigned arithmetic
   static HWY_INLINE VF step(VF x, std::uint32_t k) {
     const DF d;
     const hn::RebindToUnsigned<DF> du;

@@ -175,21 +175,11 @@ inline SkipBound skip_bound(const float* q, const std::array<float, 3>& p, float
   return out;
 }
 
-// The test on one float direction, as the batch core runs it on lanes
-// (plain IEEE float operations; their error is part of the bound).
+// skip_tests.inc's operations on one float, as the batch core's LaneOps on
+// lanes: plain IEEE (their error is part of the bounds), and bit steps.
 struct SkipScalarOps {
   static float mul(float x, float y) { return x * y; }
   static float add(float x, float y) { return x + y; }
-};
-inline bool skip_certified(const SkipBound& s, const std::array<float, 3>& dir) {
-  for (float x : dir)
-    if (!(std::fabs(x) <= s.dsafe)) return false;
-  const auto dd = skip_products<SkipScalarOps>(dir[0], dir[1], dir[2]);
-  return skip_form<SkipScalarOps>(s.form, dd) < s.neg_tau;
-}
-
-struct BeatScalarOps {
-  static float mul(float x, float y) { return x * y; }
   static float sub(float x, float y) { return x - y; }
   static float abs(float x) { return std::fabs(x); }
   static float neg(float x) { return -x; }
@@ -202,12 +192,20 @@ struct BeatScalarOps {
   static bool both(bool x, bool y) { return x && y; }
 };
 
+// The test on one float direction, as the batch core runs it on lanes.
+inline bool skip_certified(const SkipBound& s, const std::array<float, 3>& dir) {
+  for (float x : dir)
+    if (!(std::fabs(x) <= s.dsafe)) return false;
+  const auto dd = skip_products<SkipScalarOps>(dir[0], dir[1], dir[2]);
+  return skip_form<SkipScalarOps>(s.form, dd) < s.neg_tau;
+}
+
 // For one quadric and lane, in floats: true only if the kernel's
 // t_finals[x] from these two_a, B and disc is 0 or >= `best` (a positive
 // float), so that the scan cannot take it; without FTZ, only if neither
 // root is below `best`.
 inline bool cannot_beat_scalar(float two_a, float b, float disc, float best) {
-  return cannot_beat<BeatScalarOps>(two_a, b, disc, best);
+  return cannot_beat<SkipScalarOps>(two_a, b, disc, best);
 }
 
 }  // namespace quadcheck::core
