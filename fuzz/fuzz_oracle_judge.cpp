@@ -16,7 +16,9 @@
 //    judge reports no bound bug;
 //  * oracle::bound(v, trace, profile) does not throw (its replay reproduces
 //    the trace) and is defined exactly when the vector is in the domain;
-//  * oracle::check: every bound holds (all_within(), decided exactly);
+//  * oracle::check_certified: every bound holds (all_within(), decided
+//    exactly); inputs of at most kExactCheckQuads quadrics (all of them at
+//    the default 4) also by the exact oracle::check, and the two agree;
 //  * every kFlip* rounding class occurs only where bound() flagged that
 //    decision at risk, on the flipped quadric (kFlipNearest: nearest or cap
 //    at risk; kFlipCap: cap at risk) - the mapping of
@@ -146,6 +148,11 @@ std::string field_failures(const oracle::BoundsCheck& c) {
   return s;
 }
 
+// Inputs of at most this many quadrics (every input at the default of 4)
+// are checked by both oracle::check_certified and the exact oracle::check,
+// which must agree: a differential test of the certified path.
+constexpr std::size_t kExactCheckQuads = 4;
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -188,7 +195,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   oracle::BoundsCheck c;
   try {
-    c = oracle::check(v, tr, prof, b);
+    c = oracle::check_certified(v, tr, prof, b, j.exact_kernel);
+    if (v.num_quads <= static_cast<std::int32_t>(kExactCheckQuads)) {
+      const std::string diff = oracle::certified_mismatch(c, oracle::check(v, tr, prof, b));
+      if (!diff.empty()) qf::fail(kTarget, "check_certified differs from check: " + diff + context(v, prof));
+    }
   } catch (const std::exception& e) {
     qf::fail(kTarget, std::string("oracle::check threw: ") + e.what() + context(v, prof));
   }

@@ -6,6 +6,15 @@ list(FILTER QUADCHECK_ORACLE_SOURCES EXCLUDE REGEX "/invsqrt_check\\.cpp$")
 add_library(quadcheck_oracle STATIC ${QUADCHECK_ORACLE_SOURCES})
 add_library(quadcheck::oracle ALIAS quadcheck_oracle)
 target_include_directories(quadcheck_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# Under libFuzzer: coverage counters, but no comparison tracing. The
+# integer comparisons traced here (interval ends' encodings in next_up, loop
+# bounds, expansion lengths) are of computed values, never input bytes that
+# libFuzzer's comparison-guided mutation could match, and the tracing calls
+# were 16% of oracle_judge's time on 50-quadric inputs (docs/fuzzing.md,
+# "Throughput per CPU second").
+if(QUADCHECK_LIBFUZZER)
+  target_compile_options(quadcheck_oracle PRIVATE -fno-sanitize-coverage=trace-cmp)
+endif()
 # src/stage1_simd.cpp: the filter's stage 1 on SIMD lanes (Highway, runtime
 # dispatch), which includes itself once per target by the path
 # "src/stage1_simd.cpp" from this directory; the targets of core_batch.

@@ -521,14 +521,14 @@ Counters counters() {
   return Counters{ld(c.quads_fast),   ld(c.quads_exact),   ld(c.compares_fast), ld(c.compares_exact),
                   ld(c.outputs_fast), ld(c.outputs_exact), ld(c.midpoints_exact),
                   ld(c.hits_fast),    ld(c.hits_exact),    ld(c.quads_tight),   ld(c.outputs_tight),
-                  ld(c.hits_tight)};
+                  ld(c.hits_tight),   ld(c.fields_fast),   ld(c.fields_exact)};
 }
 
 void reset_counters() {
   auto& c = detail::cells();
   for (auto* a : {&c.quads_fast, &c.quads_exact, &c.compares_fast, &c.compares_exact, &c.outputs_fast,
                   &c.outputs_exact, &c.midpoints_exact, &c.hits_fast, &c.hits_exact, &c.quads_tight,
-                  &c.outputs_tight, &c.hits_tight})
+                  &c.outputs_tight, &c.hits_tight, &c.fields_fast, &c.fields_exact})
     a->store(0, std::memory_order_relaxed);
 }
 

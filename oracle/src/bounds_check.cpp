@@ -6,8 +6,12 @@
 // (p + q sqrt D) / r. "Within" is decided exactly: the exact value lies in
 // [x^ - bound, x^ + bound] with both ends exact dyadics. The observed error is
 // the MPFR approximation of |x^ - x| (relative error < 2^-240) as a double.
+#include <bit>
 #include <cmath>
+#include <cstdio>
+#include <cstdint>
 #include <limits>
+#include <string>
 
 #include "exact.hpp"
 #include "fast.hpp"
@@ -300,6 +304,196 @@ HitCheck check_hit_certified(const vectors::Vector& v, const core::Trace& tr, co
   cells().hits_exact.fetch_add(1, std::memory_order_relaxed);
   return check_hit(v, tr, prof, b, ra);
 }
+
+// ---- check_certified: every field from enclosures first ----------------------
+
+namespace {
+
+using core::Branch;
+
+bool computes_roots(Branch br) { return br == Branch::kBehind || br == Branch::kNearRoot || br == Branch::kFarRoot; }
+
+// The fields of one quadric that check() defines, as a mask (bit f: field
+// f of kQuadFields): A, B, C always; disc unless the kernel left at A == 0;
+// sqrt(disc) and the roots when the kernel computed them and the exact roots
+// exist (exact A != 0, exact disc >= 0). -1: this tier's signs leave that open.
+int defined_fields(Branch br, int sa, int sd) {
+  int m = 0b111;
+  if (br != Branch::kAZero) m |= 1 << 3;
+  if (!computes_roots(br)) return m;
+  if (sa == 2 || sd == 2) return -1;
+  return sa != 0 && sd >= 0 ? m | 0b1110000 : m;
+}
+
+// The fields in `todo` that one tier's enclosures decide (certified_field);
+// returns their mask.
+int fields_from(const core::QuadTrace& t, const QuadBounds& qb, const CoeffEnclosure& c, int todo,
+                std::array<FieldCheck, kQuadFields>& f) {
+  const float kf[kQuadFields] = {t.A, t.B, t.C, t.disc, t.ds, t.t0, t.t1};
+  const double bd[kQuadFields] = {qb.A, qb.B, qb.C, qb.disc, qb.ds, qb.t0, qb.t1};
+  Iv x[kQuadFields] = {c.A, c.B, c.C, c.D, {}, {}, {}};
+  if (todo & 0b1110000) {
+    RootEnclosure re;
+    if (enclose_roots_from(c, &re)) x[4] = re.ds, x[5] = re.t0, x[6] = re.t1;
+    else todo &= 0b1111;
+  }
+  int done = 0;
+  for (std::size_t k = 0; k < kQuadFields; ++k)
+    if ((todo >> k & 1) && certified_field(kf[k], bd[k], x[k], &f[k])) done |= 1 << k;
+  return done;
+}
+
+// A dyadic field (A, B, C, disc) from an expansion (fast.hpp) of its exact
+// value x: x - kf, and x - kf -+ bound, summed exactly (TwoSum; every
+// component a multiple of 2^-1074 at least, and a sum of such multiples
+// rounds exactly when it is subnormal), so the zero error and "within" are
+// exact; the observed error is the enclosure of x - kf, known to 2^-10
+// relative. False when the sums would not fit the storage, or kf is not
+// finite (certified_field has decided that case).
+template <typename E>
+bool expansion_field(float kf, double bound, const E& x, FieldCheck* out) {
+  using T = typename E::Value;
+  if (!std::isfinite(kf) || !(bound >= 0) || x.m > E::kCap - 2) return false;
+  FieldCheck fc;
+  fc.defined = true;
+  fc.bound = bound;
+  const Iv xe = x.enclosure();
+  fc.exact = 0.5 * xe.lo + 0.5 * xe.hi;
+  E d = x;
+  d.add(-static_cast<T>(kf));
+  if (d.m == 0) {
+    fc.observed = 0;
+    fc.within = true;
+    *out = fc;
+    return true;
+  }
+  const Iv de = d.enclosure();
+  const double dlo = de.lo > 0 ? de.lo : -de.hi, dhi = de.lo > 0 ? de.hi : -de.lo;
+  if (!(dlo > 0) || !(dhi - dlo <= 0x1p-10 * dhi)) return false;
+  if (bound == kInf) {
+    fc.within = true;
+  } else {
+    E up = d, down = d;
+    up.add(-static_cast<T>(bound));   // x - kf - bound <= 0
+    down.add(static_cast<T>(bound));  // x - kf + bound >= 0
+    fc.within = up.sign() <= 0 && down.sign() >= 0;
+  }
+  fc.observed = 0.5 * dlo + 0.5 * dhi;
+  if (fc.within) fc.observed = dmin(fc.observed, bound);
+  *out = fc;
+  return true;
+}
+
+// The dyadic fields in need & ~done from expansions of type E (doubles or
+// binary128); `need` first from their exact signs when it is still open.
+// False when A, B, C and disc do not fit E's storage.
+template <typename E>
+bool fields_from_expansions(const float* q, const core::Ray& ray, const core::QuadTrace& t, const QuadBounds& qb,
+                            int& need, int& done, std::array<FieldCheck, kQuadFields>& f) {
+  E ea, eb, ec, ed;
+  if (!coeff_expansions(q, ray, ea, eb, ec, ed)) return false;
+  if (need < 0) need = defined_fields(t.branch, ea.sign(), ed.sign());
+  const float kf[4] = {t.A, t.B, t.C, t.disc};
+  const double bd[4] = {qb.A, qb.B, qb.C, qb.disc};
+  const E* xs[4] = {&ea, &eb, &ec, &ed};
+  for (std::size_t k = 0; k < 4; ++k)
+    if ((need >> k & 1) && !(done >> k & 1) && expansion_field(kf[k], bd[k], *xs[k], &f[k])) done |= 1 << k;
+  return true;
+}
+
+}  // namespace
+
+BoundsCheck check_certified(const vectors::Vector& v, const core::Trace& tr, const core::Profile& prof,
+                            const VectorBounds& b, const Reference& ref_a) {
+  BoundsCheck bc;
+  if (!b.defined || domain_of(v) != Domain::kOk) return bc;
+  bc.defined = true;
+  const std::size_t n = static_cast<std::size_t>(v.num_quads);
+  bc.quads.resize(n);
+  Stage1Lanes lanes;
+  if (n > 0) stage1_lanes(v.quads.front().data(), n, v.ray, &lanes);
+  std::uint64_t fast = 0, slow = 0;
+  for (std::size_t x = 0; x < n; ++x) {
+    const float* q = v.quads[x].data();
+    const core::QuadTrace& t = tr.quads[x];
+    const QuadBounds& qb = b.quads[x];
+    auto& f = bc.quads[x];
+    // Stage 1, then binary128, then binary128 expansions (A .. disc), then GMP.
+    CoeffEnclosure c = coeff_enclosure(fast_coeffs_of(lanes.at(x)));
+    int need = defined_fields(t.branch, c.sa, c.sd);
+    int done = fields_from(t, qb, c, need < 0 ? 0b1111 : need, f);
+    if (need < 0 || done != need) {
+      c = tight_coeffs(q, v.ray);
+      const int n2 = defined_fields(t.branch, c.sa, c.sd);
+      if (need < 0) need = n2;
+      if (need >= 0) done |= fields_from(t, qb, c, need & ~done, f);
+    }
+    if (need < 0 || (done & 0b1111) != (need & 0b1111))
+      if (!fields_from_expansions<ExpansionD>(q, v.ray, t, qb, need, done, f))
+        fields_from_expansions<Expansion>(q, v.ray, t, qb, need, done, f);
+    if (need >= 0 && done == need) {
+      fast += static_cast<std::uint64_t>(std::popcount(static_cast<unsigned>(need)));
+      continue;
+    }
+    // What is left: exact arithmetic, as check() does it.
+    const ExactQuad e = exact_quad(q, v.ray);
+    if (need < 0) need = defined_fields(t.branch, sign(e.A), sign(e.D));
+    fast += static_cast<std::uint64_t>(std::popcount(static_cast<unsigned>(done & need)));
+    static const Dy one = dy_from_int(1), zero{};
+    const Dy* dys[4] = {&e.A, &e.B, &e.C, &e.D};
+    const float kf[kQuadFields] = {t.A, t.B, t.C, t.disc, t.ds, t.t0, t.t1};
+    const double bd[kQuadFields] = {qb.A, qb.B, qb.C, qb.disc, qb.ds, qb.t0, qb.t1};
+    for (std::size_t k = 0; k < kQuadFields; ++k) {
+      if (!(need >> k & 1) || (done >> k & 1)) continue;
+      ++slow;
+      if (k < 4) f[k] = check_dy(kf[k], bd[k], *dys[k]);
+      else if (k == 4) f[k] = check_surd(kf[k], bd[k], Surd{zero, one, one, &e.D});
+      else f[k] = check_surd(kf[k], bd[k], kernel_root(e, k == 5));
+    }
+  }
+  cells().fields_fast.fetch_add(fast, std::memory_order_relaxed);
+  cells().fields_exact.fetch_add(slow, std::memory_order_relaxed);
+  if (tr.index < 0) return bc;
+  const HitCheck h = check_hit_certified(v, tr, prof, b, ref_a);
+  bc.same_hit = h.same_hit;
+  bc.t = h.t;
+  bc.point = h.point;
+  bc.normal = h.normal;
+  return bc;
+}
+
+std::string certified_mismatch(const FieldCheck& a, const FieldCheck& x) {
+  auto bits = [](const FieldCheck& c) { return std::string(c.defined ? "defined" : "undefined") + (c.within ? ", within" : ", outside"); };
+  if (a.defined != x.defined || (x.defined && a.within != x.within)) return bits(a) + " against exact " + bits(x);
+  if (!x.defined) return {};
+  const bool ok = std::isinf(x.observed) ? std::isinf(a.observed)
+                  : x.observed == 0     ? a.observed == 0
+                                        : std::fabs(a.observed - x.observed) <= 0x1p-10 * x.observed;
+  if (ok) return {};
+  char line[96];
+  std::snprintf(line, sizeof line, "observed %.17g against exact %.17g", a.observed, x.observed);
+  return line;
+}
+
+std::string certified_mismatch(const BoundsCheck& f, const BoundsCheck& e) {
+  auto one = [](const char* name, const FieldCheck& a, const FieldCheck& x) {
+    const std::string d = certified_mismatch(a, x);
+    return d.empty() ? d : std::string(name) + ": " + d;
+  };
+  if (f.defined != e.defined || f.quads.size() != e.quads.size() || f.same_hit != e.same_hit)
+    return "defined, quadric count or same_hit";
+  for (std::size_t x = 0; x < e.quads.size(); ++x)
+    for (std::size_t k = 0; k < kQuadFields; ++k) {
+      const std::string d = one(field_name(static_cast<Field>(k)), f.quads[x][k], e.quads[x][k]);
+      if (!d.empty()) return "quad " + std::to_string(x) + " " + d;
+    }
+  if (!e.same_hit) return {};
+  std::string d = one("t", f.t, e.t);
+  for (std::size_t k = 0; k < 3 && d.empty(); ++k) d = one("point", f.point[k], e.point[k]);
+  for (std::size_t k = 0; k < 3 && d.empty(); ++k) d = one("normal", f.normal[k], e.normal[k]);
+  return d;
+}
+
 
 BoundsCheck check(const vectors::Vector& v, const core::Trace& tr, const core::Profile& prof,
                   const VectorBounds& b) {

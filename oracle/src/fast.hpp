@@ -29,6 +29,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 #include "quadcheck/core/kernel.hpp"
 
@@ -350,32 +351,46 @@ inline CoeffEnclosure tight_coeffs(const float* q, const core::Ray& ray) {
 }
 
 
-// ---- Exactly, in binary128 expansions ----------------------------------------
+// ---- Exactly, in expansions of doubles or of binary128 -----------------------
 //
 // Every term of A, B and C (distributing b (px dy + dx py) and the like) is a
 // product of at most three floats and a power of two: at most 72 significant
-// bits, exact in binary128. Their exact sum is kept as a nonoverlapping
-// expansion (Shewchuk's Grow-Expansion: Knuth's TwoSum, s = fl(a + b),
-// bb = s - a, e = (a - (s - bb)) + (b - bb), gives a + b = s + e exactly
-// under round-to-nearest without overflow; zero components dropped), whose
-// sign is its largest component's. disc = B B - 4 A C is then the exact sum
-// of Dekker's products of the components (Veltkamp's split with 2^57 + 1:
-// a b = p + e exactly in radix 2 without underflow or overflow), again an
-// expansion. No underflow: every component is a multiple of 2^-448 (sums
-// and TwoSum errors of multiples of 2^k are multiples of 2^k), every product
-// and Dekker error a multiple of 2^-896, all far above binary128's 2^-16382;
-// no overflow: magnitudes stay below 2^800. So the signs of A, B, C and disc,
-// zero included, are exact for every finite input; the values are enclosed
-// by the outward double sums of their components. Used where both tiers'
-// bounds fail (tangent rays: disc exactly 0, a double root; discs below the
-// binary128 bound), before GMP.
-struct Expansion {
-  Quad c[40];  // nonoverlapping, increasing magnitude; at most one per term added
+// bits, exact in binary128; in double, the product of the first two factors
+// is exact (48 bits) and the third is Dekker's product of it (below): two
+// doubles. Their exact sum is kept as a nonoverlapping expansion (Shewchuk's
+// Grow-Expansion: Knuth's TwoSum, s = fl(a + b), bb = s - a,
+// e = (a - (s - bb)) + (b - bb), gives a + b = s + e exactly under
+// round-to-nearest without overflow; zero components dropped), whose sign is
+// its largest component's. disc = B B - 4 A C is then the exact sum of
+// Dekker's products of the components (Veltkamp's split with 2^ceil(p/2) + 1,
+// 2^27 + 1 in double, 2^57 + 1 in binary128: a b = p + e exactly in radix 2
+// without underflow or overflow), again an expansion.
+// No underflow: every term is a multiple of 2^-448 (three factors of at
+// least 2^-149 each, or fewer and coarser), and sums, TwoSum errors and
+// Dekker's split parts of multiples of 2^k are multiples of 2^k; so every
+// component of A, B, C is a nonzero multiple of 2^-448 and every product of
+// two of them, with its Dekker error, a multiple of 2^-896, above double's
+// least normal 2^-1022 and far above binary128's 2^-16382 (Dekker's product
+// needs no underflow in its partial products, which are such multiples too).
+// No overflow: magnitudes stay below 2^800, and the splits multiply by at
+// most 2^57 + 1. So the signs of A, B, C and disc, zero included, are exact
+// for every finite input; the values are enclosed by the outward double sums
+// of their components. Used where both tiers' bounds fail (tangent rays: disc
+// exactly 0, a double root; discs below the binary128 bound; kernel floats
+// that may equal the exact value), before GMP: doubles first (hardware
+// arithmetic, each about ten times cheaper than libgcc's soft binary128),
+// binary128 where the double expansions would not fit their storage.
+template <typename T, int N>
+struct ExpansionOf {
+  using Value = T;
+  static constexpr int kCap = N;
+  T c[N];  // nonoverlapping, increasing magnitude; at most one per term added
   int m = 0;
-  void add(Quad v) {
+  // The caller keeps m + (terms added) <= N.
+  void add(T v) {
     int k = 0;
     for (int i = 0; i < m; ++i) {
-      const Quad a = v, b = c[i], sum = a + b, bv = sum - a, err = (a - (sum - bv)) + (b - bv);
+      const T a = v, b = c[i], sum = a + b, bv = sum - a, err = (a - (sum - bv)) + (b - bv);
       v = sum;
       if (err != 0) c[k++] = err;
     }
@@ -387,52 +402,86 @@ struct Expansion {
     Iv r{0.0, 0.0};
     for (int k = 0; k < m; ++k) {
       const double d = static_cast<double>(c[k]);
-      r = iv_add(r, static_cast<Quad>(d) == c[k] ? Iv{d, d} : Iv{next_down(d), next_up(d)});
+      r = iv_add(r, static_cast<T>(d) == c[k] ? Iv{d, d} : Iv{next_down(d), next_up(d)});
     }
     return r;
   }
 };
+using Expansion = ExpansionOf<Quad, 40>;     // binary128
+using ExpansionD = ExpansionOf<double, 64>;  // double
 
-inline void two_prod(Quad a, Quad b, Quad* p, Quad* e) {
-  const Quad k = static_cast<Quad>(0x1p57) + 1;
-  const Quad ca = k * a, ah = ca - (ca - a), al = a - ah;
-  const Quad cb = k * b, bh = cb - (cb - b), bl = b - bh;
+// Dekker's product: a b = *p + *e exactly (Veltkamp's split, above).
+template <typename T>
+inline void two_prod(T a, T b, T* p, T* e) {
+  const T k = std::is_same_v<T, double> ? static_cast<T>(0x1p27 + 1) : static_cast<T>(0x1p57) + 1;
+  const T ca = k * a, ah = ca - (ca - a), al = a - ah;
+  const T cb = k * b, bh = cb - (cb - b), bl = b - bh;
   *p = a * b;
   *e = (((ah * bh - *p) + ah * bl) + al * bh) + al * bl;
 }
 
-// The exact A, B and C as expansions of their terms (above).
-inline void abc_expansions(const float* q, const core::Ray& ray, Expansion& A, Expansion& B, Expansion& C) {
-  using namespace core::layout;
-  const Quad a = q[kA], b = q[kB], c = q[kC], d = q[kD], e = q[kE];
-  const Quad f = q[kF], g = q[kG], h = q[kH], i = q[kI], j = q[kJ];
-  const Quad px = ray.origin[0], py = ray.origin[1], pz = ray.origin[2];
-  const Quad dx = ray.direction[0], dy = ray.direction[1], dz = ray.direction[2];
-  for (const Quad t : {a * dx * dx, 2 * b * dx * dy, 2 * c * dx * dz, e * dy * dy, 2 * f * dy * dz, h * dz * dz})
-    A.add(t);
-  for (const Quad t : {a * px * dx, b * px * dy, b * dx * py, c * px * dz, c * dx * pz, d * dx, e * py * dy,
-                       f * py * dz, f * dy * pz, g * dy, h * pz * dz, i * dz})
-    B.add(2 * t);
-  for (const Quad t : {a * px * px, 2 * b * px * py, 2 * c * px * pz, 2 * d * px, e * py * py, 2 * f * py * pz,
-                       2 * g * py, h * pz * pz, 2 * i * pz, j})
-    C.add(t);
+// x += a b c for floats (as T) a, b, c: one exact product in binary128; in
+// double a b is exact and (a b) c is Dekker's product, two components.
+template <typename E>
+inline void add_product3(E& x, typename E::Value a, typename E::Value b, typename E::Value c) {
+  using T = typename E::Value;
+  if constexpr (std::is_same_v<T, double>) {
+    T p, e;
+    two_prod(a * b, c, &p, &e);
+    x.add(p);
+    x.add(e);
+  } else {
+    x.add(a * b * c);
+  }
 }
 
-// The exact signs and enclosures of A, B, C and disc (above). False when
-// disc's 2 (m_B^2 + m_A m_C) terms would not fit the expansion's storage
-// (A, B, C with many components: the caller falls back to GMP).
-inline bool exact_coeffs_q(const float* q, const core::Ray& ray, CoeffEnclosure* out) {
-  Expansion A, B, C;
+// The exact A, B and C as expansions of their terms (above): A at most 12
+// components in double (6 in binary128), B 24 (12), C 19 (10).
+template <typename E>
+inline void abc_expansions(const float* q, const core::Ray& ray, E& A, E& B, E& C) {
+  using namespace core::layout;
+  using T = typename E::Value;
+  const T a = q[kA], b = q[kB], c = q[kC], d = q[kD], e = q[kE];
+  const T f = q[kF], g = q[kG], h = q[kH], i = q[kI], j = q[kJ];
+  const T px = ray.origin[0], py = ray.origin[1], pz = ray.origin[2];
+  const T dx = ray.direction[0], dy = ray.direction[1], dz = ray.direction[2];
+  const T two = 2;
+  add_product3(A, a, dx, dx), add_product3(A, two * b, dx, dy), add_product3(A, two * c, dx, dz);
+  add_product3(A, e, dy, dy), add_product3(A, two * f, dy, dz), add_product3(A, h, dz, dz);
+  // B = 2 (a px dx + b (px dy + dx py) + c (px dz + dx pz) + d dx + e py dy
+  //        + f (py dz + dy pz) + g dy + h pz dz + i dz)
+  add_product3(B, two * a, px, dx), add_product3(B, two * b, px, dy), add_product3(B, two * b, dx, py);
+  add_product3(B, two * c, px, dz), add_product3(B, two * c, dx, pz), B.add(two * d * dx);
+  add_product3(B, two * e, py, dy), add_product3(B, two * f, py, dz), add_product3(B, two * f, dy, pz);
+  B.add(two * g * dy), add_product3(B, two * h, pz, dz), B.add(two * i * dz);
+  add_product3(C, a, px, px), add_product3(C, two * b, px, py), add_product3(C, two * c, px, pz);
+  C.add(two * d * px), add_product3(C, e, py, py), add_product3(C, two * f, py, pz);
+  C.add(two * g * py), add_product3(C, h, pz, pz), C.add(two * i * pz), C.add(j);
+}
+
+// The exact A, B, C and disc as expansions. False when disc's
+// 2 (m_B^2 + m_A m_C) terms would not fit the expansion's storage (A, B, C
+// with many components: the caller falls back to GMP).
+template <typename E>
+inline bool coeff_expansions(const float* q, const core::Ray& ray, E& A, E& B, E& C, E& D) {
   abc_expansions(q, ray, A, B, C);
   // Each product adds two terms; the expansion holds at most as many
   // components as terms added.
-  if (2 * (B.m * B.m + A.m * C.m) > 40) return false;
-  Expansion D;
-  Quad p, r;
+  if (2 * (B.m * B.m + A.m * C.m) > E::kCap) return false;
+  typename E::Value p, r;
   for (int x = 0; x < B.m; ++x)
     for (int y = 0; y < B.m; ++y) two_prod(B.c[x], B.c[y], &p, &r), D.add(p), D.add(r);
   for (int x = 0; x < A.m; ++x)
     for (int y = 0; y < C.m; ++y) two_prod(-4 * A.c[x], C.c[y], &p, &r), D.add(p), D.add(r);  // -4 a exact
+  return true;
+}
+
+// The exact signs and enclosures of A, B, C and disc (above); false as
+// coeff_expansions.
+template <typename E>
+inline bool exact_coeffs_in(const float* q, const core::Ray& ray, CoeffEnclosure* out) {
+  E A, B, C, D;
+  if (!coeff_expansions(q, ray, A, B, C, D)) return false;
   CoeffEnclosure res;
   res.sa = A.sign(), res.sb = B.sign(), res.sc = C.sign(), res.sd = D.sign();
   res.A = A.enclosure(), res.B = B.enclosure(), res.C = C.enclosure(), res.D = D.enclosure();
@@ -440,6 +489,10 @@ inline bool exact_coeffs_q(const float* q, const core::Ray& ray, CoeffEnclosure*
   res.disc_exact = true;
   *out = res;
   return true;
+}
+// Doubles first, binary128 where they do not fit.
+inline bool exact_coeffs_q(const float* q, const core::Ray& ray, CoeffEnclosure* out) {
+  return exact_coeffs_in<ExpansionD>(q, ray, out) || exact_coeffs_in<Expansion>(q, ray, out);
 }
 
 // Whether the float k is exactly a root of the exact A t^2 + B t + C: the

@@ -12,7 +12,7 @@ namespace quadcheck::oracle::detail {
 struct CounterCells {
   std::atomic<std::uint64_t> quads_fast{0}, quads_exact{0}, compares_fast{0}, compares_exact{0},
       outputs_fast{0}, outputs_exact{0}, midpoints_exact{0}, hits_fast{0}, hits_exact{0}, quads_tight{0},
-      outputs_tight{0}, hits_tight{0};
+      outputs_tight{0}, hits_tight{0}, fields_fast{0}, fields_exact{0};
 };
 CounterCells& cells();
 

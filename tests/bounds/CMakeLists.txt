@@ -5,6 +5,6 @@ quadcheck_add_test(NAME test_bounds_unit SOURCES unit_test.cpp
 # 100k vectors (~tens of seconds); QUADCHECK_SCALE multiplies the count.
 quadcheck_add_test(NAME test_bounds_soundness SOURCES soundness_test.cpp
                    LIBS quadcheck::oracle quadcheck::reports LABELS property)
-# The judge's certified hit errors against the exact ones (a few seconds).
+# The certified checks (the judge's hit errors, check_certified) against the exact ones (a few seconds).
 quadcheck_add_test(NAME test_bounds_hit_certified SOURCES hit_certified_test.cpp
                    LIBS quadcheck::oracle quadcheck::vectors LABELS unit)

@@ -1,7 +1,11 @@
-// tests/bounds/hit_certified_test.cpp - oracle::check_hit_certified (the
-// judge's hit errors from the certified filter's enclosures) against the
-// exact oracle::check_hit, on the default set and on 50-quadric camera
-// scenes (400 vectors), under every preset profile:
+// tests/bounds/hit_certified_test.cpp - the certified checks against the
+// exact ones: oracle::check_hit_certified (the judge's hit errors from the
+// certified filter's enclosures) against oracle::check_hit, and
+// oracle::check_certified (every field; the fuzz target's) against
+// oracle::check.
+//
+// check_hit_certified, on the default set and on 50-quadric camera scenes
+// (400 vectors), under every preset profile:
 //  * same same_hit, and per field the same `defined` and the same `within`;
 //  * the observed error within 2^-10 relative of the exact one (the certified
 //    path's documented accuracy), and exactly 0 when the exact one is;
@@ -12,7 +16,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "quadcheck/core/kernel.hpp"
 #include "quadcheck/core/profile.hpp"
@@ -26,21 +33,8 @@ namespace qo = quadcheck::oracle;
 
 namespace {
 
-void same_field(const qo::FieldCheck& fast, const qo::FieldCheck& exact, float kf, const std::string& where) {
-  ASSERT_EQ(fast.defined, exact.defined) << where;
-  if (!exact.defined) return;
-  EXPECT_EQ(fast.within, exact.within) << where;
-  if (std::isinf(exact.observed)) {
-    EXPECT_TRUE(std::isinf(fast.observed)) << where;
-    return;
-  }
-  (void)kf;
-  if (exact.observed == 0) {
-    EXPECT_EQ(fast.observed, 0.0) << where;
-  }
-  const double tol = 0x1p-10 * exact.observed * 1.01;
-  EXPECT_LE(std::fabs(fast.observed - exact.observed), tol)
-      << where << ": certified " << fast.observed << ", exact " << exact.observed;
+void same_field(const qo::FieldCheck& fast, const qo::FieldCheck& exact, float, const std::string& where) {
+  EXPECT_EQ(qo::certified_mismatch(fast, exact), "") << where;
 }
 
 void compare(const std::vector<qv::Vector>& vs, double min_fast_share, bool want_tight) {
@@ -128,6 +122,89 @@ TEST(HitCertified, ExactFloatRootWithoutExactArithmetic) {
     same_field(f.point[k], e.point[k], tr.point[k], "point " + std::to_string(k));
     same_field(f.normal[k], e.normal[k], 0, "normal " + std::to_string(k));
   }
+}
+
+// ---- check_certified against check ------------------------------------------
+//
+// Per vector: certified_mismatch is empty (the same `defined` and `within`
+// for every field, the observed error within 2^-10 relative, 0 exactly where
+// it is 0); over the set, at least min_fast of the per-quadric fields came
+// without GMP (Counters::fields_fast), and where some went to GMP, the
+// fallback was compared too.
+struct FieldShares {
+  std::uint64_t fast = 0, exact = 0;
+};
+
+FieldShares compare_checks(const std::vector<qv::Vector>& vs, const qc::Profile& prof, const std::string& what) {
+  qo::Options opt;
+  opt.profile = prof;
+  qo::reset_counters();
+  std::size_t checked = 0;
+  for (const auto& v : vs) {
+    qc::Trace tr;
+    qc::evaluate(v.input(), prof, &tr);
+    const qo::VectorBounds b = qo::bound(v, tr, prof);
+    if (!b.defined) continue;
+    ++checked;
+    const qo::Reference ra = qo::reference(v, qo::Which::kExactKernel, opt);
+    const qo::BoundsCheck f = qo::check_certified(v, tr, prof, b, ra);
+    const qo::BoundsCheck e = qo::check(v, tr, prof, b);
+    const std::string d = qo::certified_mismatch(f, e);
+    if (!f.defined || !e.defined || !d.empty()) {
+      ADD_FAILURE() << v.id << " (" << what << "): " << (d.empty() ? "undefined" : d);
+      return {};
+    }
+  }
+  EXPECT_GT(checked, 0u) << what;
+  const qo::Counters c = qo::counters();
+  std::printf("%s: %zu vectors, %llu fields without GMP, %llu with\n", what.c_str(), checked,
+              static_cast<unsigned long long>(c.fields_fast), static_cast<unsigned long long>(c.fields_exact));
+  return {c.fields_fast, c.fields_exact};
+}
+
+double fast_share(const FieldShares& s) {
+  return static_cast<double>(s.fast) / static_cast<double>(s.fast + s.exact);
+}
+
+TEST(CheckCertified, AgreesWithExactOnTheDefaultSet) {
+  std::vector<qv::Vector> vs;
+  qv::families()[0].generate(qv::GenOptions{}, [&](const qv::Vector& v) { vs.push_back(v); });
+  for (const auto& preset : qc::kPresets) {
+    const FieldShares s = compare_checks(vs, preset.profile, std::string(preset.name));
+    EXPECT_GE(fast_share(s), 0.9) << preset.name;
+    EXPECT_GT(s.exact, 0u) << preset.name << ": the GMP fallback was not compared";
+  }
+}
+
+TEST(CheckCertified, AgreesWithExactOn50QuadricScenes) {
+  const qv::Family* fam = qv::find_family("mixed");
+  ASSERT_NE(fam, nullptr);
+  qv::GenOptions opt;
+  opt.rays = "camera";
+  opt.quads_per_vector = 50;
+  opt.count = 100;
+  std::vector<qv::Vector> vs;
+  fam->generate(opt, [&](const qv::Vector& v) { vs.push_back(v); });
+  const FieldShares s = compare_checks(vs, qc::Profile{}, "mixed, 50 quadrics");
+  EXPECT_GE(fast_share(s), 0.99);
+}
+
+// Every single-surface family with grazing rays (tangent ones among them:
+// exact zero discs and roots that are floats), so the binary128 expansions
+// and GMP decide fields too.
+TEST(CheckCertified, AgreesWithExactOnEveryFamilyWithGrazingRays) {
+  FieldShares all;
+  for (const qv::Family& fam : qv::families().subspan(1)) {
+    qv::GenOptions opt;
+    opt.rays = "grazing";
+    opt.count = 60;
+    opt.quads_per_vector = 3;
+    std::vector<qv::Vector> vs;
+    fam.generate(opt, [&](const qv::Vector& v) { vs.push_back(v); });
+    const FieldShares s = compare_checks(vs, qc::Profile{}, std::string(fam.name));
+    all.fast += s.fast, all.exact += s.exact;
+  }
+  EXPECT_GE(fast_share(all), 0.8);
 }
 
 }  // namespace

@@ -283,6 +283,10 @@ struct Counters {
   std::uint64_t quads_tight = 0;
   std::uint64_t outputs_tight = 0;
   std::uint64_t hits_tight = 0;
+  // check_certified's per-quadric fields (bounds.hpp): decided from
+  // enclosures or binary128 expansions, and those left to GMP.
+  std::uint64_t fields_fast = 0;
+  std::uint64_t fields_exact = 0;
 };
 Counters counters();
 void reset_counters();
