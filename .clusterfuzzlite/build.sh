@@ -3,7 +3,8 @@
 # Builds every fuzz target with the engine's compilers and flags and puts
 # into $OUT, per target fuzz_<name>: the binary, its seed corpus
 # (fuzz_<name>_seed_corpus.zip: fuzz/corpus/<name> and the kept regression
-# inputs) and its dictionary (fuzz_<name>.dict) when there is one.
+# inputs), its dictionary (fuzz_<name>.dict) and its libFuzzer options
+# (fuzz_<name>.options) when there are.
 # Inputs (OSS-Fuzz's contract): $CC $CXX $CFLAGS $CXXFLAGS $LIB_FUZZING_ENGINE
 # $OUT, and $SRC/quadcheck or the directory above this script as the source;
 # $WORK (optional) holds the build tree.
@@ -39,5 +40,6 @@ for exe in "$work"/fuzz/fuzz_*; do
   cp "$exe" "$OUT/fuzz_$name"
   zipdir "$OUT/fuzz_${name}_seed_corpus.zip" "$src/fuzz/corpus/$name" "$src/fuzz/regressions/$name/inputs"
   if [ -f "$src/fuzz/$name.dict" ]; then cp "$src/fuzz/$name.dict" "$OUT/fuzz_$name.dict"; fi
+  if [ -f "$src/fuzz/$name.options" ]; then cp "$src/fuzz/$name.options" "$OUT/fuzz_$name.options"; fi
 done
 echo "build.sh: $(find "$OUT" -maxdepth 1 -type f -name 'fuzz_*' ! -name '*.*' | wc -l) fuzz targets in $OUT"

@@ -52,9 +52,25 @@ endfunction()
 set(QUADCHECK_FUZZ_ENGINE "" CACHE STRING "Link flags of an external fuzzing engine ($LIB_FUZZING_ENGINE); empty: -fsanitize=fuzzer")
 set(QUADCHECK_LIBFUZZER OFF)
 set(_quadcheck_engine -fsanitize=fuzzer)
+# Coverage only of our own code (fuzz/coverage.ignorelist names the library
+# templates left out), for both kinds of build. The list is copied under a
+# name holding its hash: ccache does not hash the list's contents, but it
+# does hash the flag, so an edited list recompiles everything.
+function(quadcheck_coverage_ignorelist out)
+  set(_ignorelist ${PROJECT_SOURCE_DIR}/fuzz/coverage.ignorelist)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_ignorelist})
+  file(SHA256 ${_ignorelist} _hash)
+  string(SUBSTRING ${_hash} 0 12 _hash)
+  set(_copy ${PROJECT_BINARY_DIR}/coverage-${_hash}.ignorelist)
+  configure_file(${_ignorelist} ${_copy} COPYONLY)
+  set(${out} -fsanitize-coverage-ignorelist=${_copy} PARENT_SCOPE)
+endfunction()
 if(QUADCHECK_FUZZ_ENGINE)
   set(QUADCHECK_LIBFUZZER ON)
   separate_arguments(_quadcheck_engine UNIX_COMMAND "${QUADCHECK_FUZZ_ENGINE}")
+  # The engine's CFLAGS carry the coverage flags; the list applies to them.
+  quadcheck_coverage_ignorelist(_ignore_flag)
+  add_compile_options(${_ignore_flag})
 elseif(QUADCHECK_BUILD_FUZZ)
   include(CheckCXXSourceCompiles)
   set(CMAKE_REQUIRED_FLAGS -fsanitize=fuzzer)
@@ -68,17 +84,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t*, std::size_t) { return
   unset(CMAKE_REQUIRED_LINK_OPTIONS)
   if(QUADCHECK_HAVE_LIBFUZZER)
     set(QUADCHECK_LIBFUZZER ON)
-    # Coverage only of our own code (fuzz/coverage.ignorelist names the
-    # library templates left out). The list is copied under a name holding
-    # its hash: ccache does not hash the list's contents, but it does hash
-    # the flag, so an edited list recompiles everything.
-    set(_ignorelist ${PROJECT_SOURCE_DIR}/fuzz/coverage.ignorelist)
-    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_ignorelist})
-    file(SHA256 ${_ignorelist} _ignorelist_hash)
-    string(SUBSTRING ${_ignorelist_hash} 0 12 _ignorelist_hash)
-    set(_ignorelist_copy ${PROJECT_BINARY_DIR}/coverage-${_ignorelist_hash}.ignorelist)
-    configure_file(${_ignorelist} ${_ignorelist_copy} COPYONLY)
-    add_compile_options(-fsanitize=fuzzer-no-link -fsanitize-coverage-ignorelist=${_ignorelist_copy})
+    quadcheck_coverage_ignorelist(_ignore_flag)
+    add_compile_options(-fsanitize=fuzzer-no-link ${_ignore_flag})
   else()
     message(WARNING "QUADCHECK_BUILD_FUZZ: ${CMAKE_CXX_COMPILER_ID} cannot link -fsanitize=fuzzer; "
                     "the fuzz targets link the replay driver (fuzz/replay_main.cpp) instead")

@@ -4,7 +4,8 @@
 # would, with $CC $CXX $CFLAGS $CXXFLAGS $LIB_FUZZING_ENGINE $OUT $WORK set
 # (clang 14, AddressSanitizer, libFuzzer), then checks that $OUT holds every
 # fuzz target with its seed corpus zip, that each binary runs its seeds
-# (-runs=0) and fuzzes for a few hundred runs, and that the dictionaries came.
+# (-runs=0) and fuzzes for a few hundred runs, and that the dictionaries and
+# options files came.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 for tool in clang-14 clang++-14 unzip zip; do
@@ -29,6 +30,7 @@ for c in "$here"/fuzz/corpus/*/; do
   "$exe" -runs=0 "$T/seeds/$name" >"$T/$name.log" 2>&1 || { cat "$T/$name.log"; fail "$name: the seeds do not replay"; }
   "$exe" -runs=300 -seed=1 "$T/seeds/$name" >"$T/$name.log" 2>&1 || { cat "$T/$name.log"; fail "$name: 300 runs failed"; }
   if [ -f "$here/fuzz/$name.dict" ]; then [ -f "$T/out/fuzz_$name.dict" ] || fail "no dictionary for $name"; fi
+  if [ -f "$here/fuzz/$name.options" ]; then cmp -s "$here/fuzz/$name.options" "$T/out/fuzz_$name.options" || fail "no options file for $name"; fi
   n=$((n + 1))
 done
 [ ! -e "$T/out/fuzz_nightly_selftest" ] || fail "the planted-failure target is in \$OUT"

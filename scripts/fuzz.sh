@@ -20,6 +20,7 @@
 # reproducer command is printed), 2 on a build or set-up failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source fuzz/options.sh
 
 seconds=${QUADCHECK_FUZZ_SECONDS:-60}
 jobs=${QUADCHECK_FUZZ_JOBS:-1}
@@ -58,13 +59,16 @@ for name in "${targets[@]}"; do
   cp "$seeds"/* "$dir/corpus/"
   dict=()
   if [ -f "fuzz/$name.dict" ]; then dict=(-dict="fuzz/$name.dict"); fi
+  opts_text=$(fuzz_options "$name") || exit 2  # fuzz/<name>.options (fuzz/options.sh)
+  opts=()
+  if [ -n "$opts_text" ]; then mapfile -t opts <<<"$opts_text"; fi
   echo "== fuzz: $name for ${seconds}s ($(ls "$dir/corpus" | wc -l) seed inputs${dict:+, dictionary fuzz/$name.dict}) =="
   start=$(date +%s)
   set +e
   # -print_final_stats gives execs/s; progress lines (#N ... exec/s) go to the log
   # and, every ~10 s, a summary line to the terminal.
   "$exe" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-    -artifact_prefix="$dir/" "${dict[@]}" "$dir/corpus" >"$dir/log.txt" 2>&1 &
+    -artifact_prefix="$dir/" "${dict[@]}" "${opts[@]}" "$dir/corpus" >"$dir/log.txt" 2>&1 &
   pid=$!
   tick=0
   while kill -0 "$pid" 2>/dev/null; do
