@@ -121,9 +121,11 @@ bool decide_from(QuadState& s, const CoeffEnclosure& c, double eps) {
   return true;
 }
 
-// The filter: stage 1 in double, then the binary128 tier where it cannot
-// decide, then binary128 where it is exact (exact_coeffs_q: an exactly zero
-// or tiny disc with short operands). True when every decision is certain.
+// The filter: stage 1 in double, then where it cannot decide the second
+// tier (fast.hpp second_tier: exact double expansions where they fit, else
+// binary128), then binary128 expansions (exact: an exactly zero or tiny disc
+// with operands too long for the doubles' storage). True when every
+// decision is certain.
 bool fast_decide(QuadState& s, const Stage1<double>& s1, const core::Ray& ray, double eps) {
   const FastCoeffs fc = fast_coeffs_of(s1);
   QuadInfo& qi = s.info;
@@ -139,8 +141,8 @@ bool fast_decide(QuadState& s, const Stage1<double>& s1, const core::Ray& ray, d
   }
   if (decide_from(s, coeff_enclosure(fc), eps)) return true;
   CoeffEnclosure x;
-  if (!decide_from(s, tight_coeffs(s.q, ray), eps) &&
-      (!exact_coeffs_q(s.q, ray, &x) || !decide_from(s, x, eps)))
+  if (!decide_from(s, second_tier(s.q, ray), eps) &&
+      (!exact_coeffs_in<Expansion>(s.q, ray, &x) || !decide_from(s, x, eps)))
     return false;
   s.tight = true;
   return true;

@@ -280,13 +280,13 @@ bool check_hit_tier(const vectors::Vector& v, const core::Trace& tr, const core:
   return true;
 }
 
-// Stage 1 first, then the binary128 tier (whose narrower root enclosure
-// decides most of what stage 1's leaves open on grazing rays).
+// Stage 1 first, then the second tier (fast.hpp second_tier, whose narrower
+// root enclosure decides most of what stage 1's leaves open on grazing rays).
 bool check_hit_fast(const vectors::Vector& v, const core::Trace& tr, const core::Profile& prof,
                     const VectorBounds& b, const Reference& ra, HitCheck* out) {
   const float* q = v.quads[static_cast<std::size_t>(tr.index)].data();
   if (check_hit_tier(v, tr, prof, b, ra, coeff_enclosure(fast_coeffs(q, v.ray)), out)) return true;
-  if (!check_hit_tier(v, tr, prof, b, ra, tight_coeffs(q, v.ray), out)) return false;
+  if (!check_hit_tier(v, tr, prof, b, ra, second_tier(q, v.ray), out)) return false;
   cells().hits_tight.fetch_add(1, std::memory_order_relaxed);
   return true;
 }
@@ -384,9 +384,10 @@ bool expansion_field(float kf, double bound, const E& x, FieldCheck* out) {
   return true;
 }
 
-// The dyadic fields in need & ~done from expansions of type E (doubles or
-// binary128); `need` first from their exact signs when it is still open.
-// False when A, B, C and disc do not fit E's storage.
+// The fields in need & ~done from expansions of type E (doubles or
+// binary128): the dyadic ones exactly (expansion_field), the roots from the
+// expansions' enclosures; `need` first from their exact signs when it is
+// still open. False when A, B, C and disc do not fit E's storage.
 template <typename E>
 bool fields_from_expansions(const float* q, const core::Ray& ray, const core::QuadTrace& t, const QuadBounds& qb,
                             int& need, int& done, std::array<FieldCheck, kQuadFields>& f) {
@@ -398,6 +399,14 @@ bool fields_from_expansions(const float* q, const core::Ray& ray, const core::Qu
   const E* xs[4] = {&ea, &eb, &ec, &ed};
   for (std::size_t k = 0; k < 4; ++k)
     if ((need >> k & 1) && !(done >> k & 1) && expansion_field(kf[k], bd[k], *xs[k], &f[k])) done |= 1 << k;
+  if (need & ~done & 0b1110000) {
+    CoeffEnclosure c;
+    c.sa = ea.sign(), c.sb = eb.sign(), c.sc = ec.sign(), c.sd = ed.sign();
+    c.A = ea.enclosure(), c.B = eb.enclosure(), c.C = ec.enclosure(), c.D = ed.enclosure();
+    c.bpos = c.sb >= 0;
+    c.disc_exact = true;
+    done |= fields_from(t, qb, c, need & ~done & 0b1110000, f);
+  }
   return true;
 }
 
@@ -418,19 +427,18 @@ BoundsCheck check_certified(const vectors::Vector& v, const core::Trace& tr, con
     const core::QuadTrace& t = tr.quads[x];
     const QuadBounds& qb = b.quads[x];
     auto& f = bc.quads[x];
-    // Stage 1, then binary128, then binary128 expansions (A .. disc), then GMP.
-    CoeffEnclosure c = coeff_enclosure(fast_coeffs_of(lanes.at(x)));
+    // Stage 1, then double expansions where they fit, else binary128 and
+    // binary128 expansions (the order of fast.hpp second_tier), then GMP.
+    const CoeffEnclosure c = coeff_enclosure(fast_coeffs_of(lanes.at(x)));
     int need = defined_fields(t.branch, c.sa, c.sd);
     int done = fields_from(t, qb, c, need < 0 ? 0b1111 : need, f);
-    if (need < 0 || done != need) {
-      c = tight_coeffs(q, v.ray);
-      const int n2 = defined_fields(t.branch, c.sa, c.sd);
-      if (need < 0) need = n2;
-      if (need >= 0) done |= fields_from(t, qb, c, need & ~done, f);
+    const bool open = need < 0 || done != need;
+    if (open && !fields_from_expansions<ExpansionD>(q, v.ray, t, qb, need, done, f)) {
+      const CoeffEnclosure c2 = tight_coeffs(q, v.ray);
+      if (need < 0) need = defined_fields(t.branch, c2.sa, c2.sd);
+      if (need >= 0) done |= fields_from(t, qb, c2, need & ~done, f);
+      if (need < 0 || done != need) fields_from_expansions<Expansion>(q, v.ray, t, qb, need, done, f);
     }
-    if (need < 0 || (done & 0b1111) != (need & 0b1111))
-      if (!fields_from_expansions<ExpansionD>(q, v.ray, t, qb, need, done, f))
-        fields_from_expansions<Expansion>(q, v.ray, t, qb, need, done, f);
     if (need >= 0 && done == need) {
       fast += static_cast<std::uint64_t>(std::popcount(static_cast<unsigned>(need)));
       continue;

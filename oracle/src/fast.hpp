@@ -438,35 +438,55 @@ inline void add_product3(E& x, typename E::Value a, typename E::Value b, typenam
 // The exact A, B and C as expansions of their terms (above): A at most 12
 // components in double (6 in binary128), B 24 (12), C 19 (10).
 template <typename E>
-inline void abc_expansions(const float* q, const core::Ray& ray, E& A, E& B, E& C) {
-  using namespace core::layout;
+struct TermsOf {
   using T = typename E::Value;
-  const T a = q[kA], b = q[kB], c = q[kC], d = q[kD], e = q[kE];
-  const T f = q[kF], g = q[kG], h = q[kH], i = q[kI], j = q[kJ];
-  const T px = ray.origin[0], py = ray.origin[1], pz = ray.origin[2];
-  const T dx = ray.direction[0], dy = ray.direction[1], dz = ray.direction[2];
-  const T two = 2;
-  add_product3(A, a, dx, dx), add_product3(A, two * b, dx, dy), add_product3(A, two * c, dx, dz);
-  add_product3(A, e, dy, dy), add_product3(A, two * f, dy, dz), add_product3(A, h, dz, dz);
+  T a, b, c, d, e, f, g, h, i, j, px, py, pz, dx, dy, dz;
+  TermsOf(const float* q, const core::Ray& ray) {
+    using namespace core::layout;
+    a = q[kA], b = q[kB], c = q[kC], d = q[kD], e = q[kE], f = q[kF], g = q[kG], h = q[kH], i = q[kI], j = q[kJ];
+    px = ray.origin[0], py = ray.origin[1], pz = ray.origin[2];
+    dx = ray.direction[0], dy = ray.direction[1], dz = ray.direction[2];
+  }
+  void A(E& x) const {
+    const T two = 2;
+    add_product3(x, a, dx, dx), add_product3(x, two * b, dx, dy), add_product3(x, two * c, dx, dz);
+    add_product3(x, e, dy, dy), add_product3(x, two * f, dy, dz), add_product3(x, h, dz, dz);
+  }
   // B = 2 (a px dx + b (px dy + dx py) + c (px dz + dx pz) + d dx + e py dy
   //        + f (py dz + dy pz) + g dy + h pz dz + i dz)
-  add_product3(B, two * a, px, dx), add_product3(B, two * b, px, dy), add_product3(B, two * b, dx, py);
-  add_product3(B, two * c, px, dz), add_product3(B, two * c, dx, pz), B.add(two * d * dx);
-  add_product3(B, two * e, py, dy), add_product3(B, two * f, py, dz), add_product3(B, two * f, dy, pz);
-  B.add(two * g * dy), add_product3(B, two * h, pz, dz), B.add(two * i * dz);
-  add_product3(C, a, px, px), add_product3(C, two * b, px, py), add_product3(C, two * c, px, pz);
-  C.add(two * d * px), add_product3(C, e, py, py), add_product3(C, two * f, py, pz);
-  C.add(two * g * py), add_product3(C, h, pz, pz), C.add(two * i * pz), C.add(j);
+  void B(E& x) const {
+    const T two = 2;
+    add_product3(x, two * a, px, dx), add_product3(x, two * b, px, dy), add_product3(x, two * b, dx, py);
+    add_product3(x, two * c, px, dz), add_product3(x, two * c, dx, pz), x.add(two * d * dx);
+    add_product3(x, two * e, py, dy), add_product3(x, two * f, py, dz), add_product3(x, two * f, dy, pz);
+    x.add(two * g * dy), add_product3(x, two * h, pz, dz), x.add(two * i * dz);
+  }
+  void C(E& x) const {
+    const T two = 2;
+    add_product3(x, a, px, px), add_product3(x, two * b, px, py), add_product3(x, two * c, px, pz);
+    x.add(two * d * px), add_product3(x, e, py, py), add_product3(x, two * f, py, pz);
+    x.add(two * g * py), add_product3(x, h, pz, pz), x.add(two * i * pz), x.add(j);
+  }
+};
+template <typename E>
+inline void abc_expansions(const float* q, const core::Ray& ray, E& A, E& B, E& C) {
+  const TermsOf<E> t(q, ray);
+  t.A(A), t.B(B), t.C(C);
 }
 
 // The exact A, B, C and disc as expansions. False when disc's
 // 2 (m_B^2 + m_A m_C) terms would not fit the expansion's storage (A, B, C
 // with many components: the caller falls back to GMP).
+// (B first: a B of more than sqrt(kCap / 2) components cannot fit, and the
+// rest is not computed.)
 template <typename E>
 inline bool coeff_expansions(const float* q, const core::Ray& ray, E& A, E& B, E& C, E& D) {
-  abc_expansions(q, ray, A, B, C);
+  const TermsOf<E> t(q, ray);
+  t.B(B);
   // Each product adds two terms; the expansion holds at most as many
   // components as terms added.
+  if (2 * B.m * B.m > E::kCap) return false;
+  t.A(A), t.C(C);
   if (2 * (B.m * B.m + A.m * C.m) > E::kCap) return false;
   typename E::Value p, r;
   for (int x = 0; x < B.m; ++x)
@@ -493,6 +513,18 @@ inline bool exact_coeffs_in(const float* q, const core::Ray& ray, CoeffEnclosure
 // Doubles first, binary128 where they do not fit.
 inline bool exact_coeffs_q(const float* q, const core::Ray& ray, CoeffEnclosure* out) {
   return exact_coeffs_in<ExpansionD>(q, ray, out) || exact_coeffs_in<Expansion>(q, ray, out);
+}
+
+// The tier after stage 1: the exact expansions in double where they fit
+// (short operands: the degenerate quadrics and special rays whose exact
+// zeros stage 1 cannot tell; exact signs, enclosures of a few ulps, in
+// hardware arithmetic), else stage 1 in binary128 (tight_coeffs: long
+// operands, near-zero discs of grazing rays). Counters::*_tight count what
+// either decided.
+inline CoeffEnclosure second_tier(const float* q, const core::Ray& ray) {
+  CoeffEnclosure c;
+  if (exact_coeffs_in<ExpansionD>(q, ray, &c)) return c;
+  return tight_coeffs(q, ray);
 }
 
 // Whether the float k is exactly a root of the exact A t^2 + B t + C: the
