@@ -170,7 +170,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   oracle::VectorBounds b;
   try {
     j = oracle::judge(v, res, opt);
-    b = oracle::bound(v, tr, prof);
+    // The judge's own bound is bound(v, tr, prof) (the result is the model's,
+    // backend_matches_model is asserted below); outside the domain it has
+    // none, and bound() is asked directly.
+    b = j.bound_applies ? j.bounds : oracle::bound(v, tr, prof);
   } catch (const std::exception& e) {
     qf::fail(kTarget, std::string("exception: ") + e.what() + context(v, prof));
   }

@@ -14,7 +14,10 @@
 # corpus load). CPU time, not wall time: the machine is shared. libFuzzer is
 # deterministic for a given binary, corpus and seed, so a rerun repeats the
 # same inputs. ASAN_OPTIONS defaults to scripts/fuzz.sh's.
-# Prints: TARGET RUNS CPU_SECONDS EXECS_PER_CPU_SECOND
+# QUADCHECK_TP_REPEAT=N (default 1) times the RUNS N times, each from the
+# same warm corpus, and keeps the least CPU time (on a shared machine the
+# other processes only ever slow a run: the same command varied by 2x here).
+# Prints: TARGET RUNS CPU_SECONDS EXECS_PER_CPU_SECOND [(median of N: E)]
 # Exit status 2 on a missing binary or corpus, or when the target fails.
 set -euo pipefail
 
@@ -33,11 +36,14 @@ exe=$build/fuzz/fuzz_$target
 seeds=${QUADCHECK_TP_CORPUS:-$here/corpus/$target}
 if [ ! -x "$exe" ]; then echo "fuzz/throughput.sh: no libFuzzer binary $exe" >&2; exit 2; fi
 if [ ! -d "$seeds" ]; then echo "fuzz/throughput.sh: no corpus $seeds" >&2; exit 2; fi
-for n in "$runs" "$warm"; do
-  case $n in ''|*[!0-9]*) echo "fuzz/throughput.sh: RUNS and WARM must be counts, got '$n'" >&2; exit 2 ;; esac
+repeat=${QUADCHECK_TP_REPEAT:-1}
+for n in "$runs" "$warm" "$repeat"; do
+  case $n in ''|*[!0-9]*) echo "fuzz/throughput.sh: RUNS, WARM and QUADCHECK_TP_REPEAT must be counts, got '$n'" >&2; exit 2 ;; esac
 done
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1:quarantine_size_mb=64}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+
+if [ "$repeat" -lt 1 ]; then echo "fuzz/throughput.sh: QUADCHECK_TP_REPEAT must be at least 1" >&2; exit 2; fi
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -57,9 +63,18 @@ cpu_of() {
 }
 
 if [ "$warm" -gt 0 ]; then cpu_of "$exe" -seed=1 -reload=0 -runs="$warm" "$@" "$work/corpus" >/dev/null; fi
-base=$(cpu_of "$exe" -seed=2 -runs=0 "$@" "$work/corpus")
 # -runs=N counts the corpus replay too: time N more than the corpus holds.
 inputs=$(find "$work/corpus" -type f | wc -l)
-total=$(cpu_of "$exe" -seed=2 -reload=0 -runs=$((runs + inputs)) "$@" "$work/corpus")
-awk -v t="$target" -v n="$runs" -v a="$total" -v b="$base" \
-  'BEGIN { c = a - b; if (c <= 0) c = 0.001; printf "%s %d %.2f %d\n", t, n, c, n / c }'
+cp -r "$work/corpus" "$work/warm"
+# Each repeat starts from the same warm corpus, so it executes the same inputs.
+results=()
+for ((k = 0; k < repeat; k++)); do
+  rm -rf "$work/corpus" && cp -r "$work/warm" "$work/corpus"
+  base=$(cpu_of "$exe" -seed=2 -runs=0 "$@" "$work/corpus")
+  total=$(cpu_of "$exe" -seed=2 -reload=0 -runs=$((runs + inputs)) "$@" "$work/corpus")
+  results+=("$(awk -v a="$total" -v b="$base" 'BEGIN { c = a - b; if (c <= 0) c = 0.001; printf "%.3f", c }')")
+done
+# The least CPU time of the repeats (the other work on the cores only ever adds to it).
+printf '%s\n' "${results[@]}" | sort -n | awk -v t="$target" -v n="$runs" -v r="$repeat" '
+  { c[NR] = $1 } END { printf "%s %d %.2f %d", t, n, c[1], n / c[1]
+                       if (r > 1) printf " (median of %d: %d)", r, n / c[int((r + 1) / 2)]; printf "\n" }'

@@ -57,7 +57,13 @@ class Bytes {
     --n_;
     return *p_++;
   }
-  std::uint32_t u32() {  // little-endian
+  std::uint32_t u32() {  // little-endian; the bytes past the end read as 0
+    if (n_ >= 4) {  // the common case in one step (a fuzz target reads up to 2,000 words per input)
+      const std::uint32_t v = static_cast<std::uint32_t>(p_[0]) | static_cast<std::uint32_t>(p_[1]) << 8 |
+                              static_cast<std::uint32_t>(p_[2]) << 16 | static_cast<std::uint32_t>(p_[3]) << 24;
+      p_ += 4, n_ -= 4;
+      return v;
+    }
     std::uint32_t v = 0;
     for (unsigned k = 0; k < 4; ++k) v |= static_cast<std::uint32_t>(u8()) << (8 * k);
     return v;
