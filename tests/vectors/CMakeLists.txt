@@ -27,3 +27,8 @@ quadcheck_add_test(NAME test_vectors_cli
   LABELS unit)
 target_compile_definitions(test_vectors_cli PRIVATE QUADCHECK_EXE="$<TARGET_FILE:quadcheck>")
 add_dependencies(test_vectors_cli quadcheck)
+
+quadcheck_add_test(NAME test_vectors_from_bytes
+  SOURCES test_from_bytes.cpp
+  LIBS quadcheck::vectors
+  LABELS unit)
