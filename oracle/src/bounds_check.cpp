@@ -359,7 +359,8 @@ bool expansion_field(float kf, double bound, const E& x, FieldCheck* out) {
   fc.bound = bound;
   const Iv xe = x.enclosure();
   fc.exact = 0.5 * xe.lo + 0.5 * xe.hi;
-  E d = x;
+  E d;
+  d.assign(x);
   d.add(-static_cast<T>(kf));
   if (d.m == 0) {
     fc.observed = 0;
@@ -370,10 +371,13 @@ bool expansion_field(float kf, double bound, const E& x, FieldCheck* out) {
   const Iv de = d.enclosure();
   const double dlo = de.lo > 0 ? de.lo : -de.hi, dhi = de.lo > 0 ? de.hi : -de.lo;
   if (!(dlo > 0) || !(dhi - dlo <= 0x1p-10 * dhi)) return false;
-  if (bound == kInf) {
-    fc.within = true;
-  } else {
-    E up = d, down = d;
+  if (bound == kInf || dhi <= bound) {
+    fc.within = true;  // |x - kf| <= dhi
+  } else if (dlo > bound) {
+    fc.within = false;
+  } else {  // the enclosure straddles the bound: exactly
+    E up, down;
+    up.assign(d), down.assign(d);
     up.add(-static_cast<T>(bound));   // x - kf - bound <= 0
     down.add(static_cast<T>(bound));  // x - kf + bound >= 0
     fc.within = up.sign() <= 0 && down.sign() >= 0;

@@ -386,16 +386,25 @@ struct ExpansionOf {
   static constexpr int kCap = N;
   T c[N];  // nonoverlapping, increasing magnitude; at most one per term added
   int m = 0;
-  // The caller keeps m + (terms added) <= N.
+  // The caller keeps m + (terms added) <= N. Zero components are dropped
+  // without a branch (stored, then not counted): whether a TwoSum error is
+  // zero is data, and a branch on it mispredicts.
   void add(T v) {
     int k = 0;
     for (int i = 0; i < m; ++i) {
       const T a = v, b = c[i], sum = a + b, bv = sum - a, err = (a - (sum - bv)) + (b - bv);
       v = sum;
-      if (err != 0) c[k++] = err;
+      c[k] = err;
+      k += err != 0;
     }
-    if (v != 0) c[k++] = v;
+    c[k] = v;
+    k += v != 0;
     m = k;
+  }
+  // A copy of the components in use (a plain copy moves the whole array).
+  void assign(const ExpansionOf& o) {
+    m = o.m;
+    for (int k = 0; k < m; ++k) c[k] = o.c[k];
   }
   int sign() const { return m == 0 ? 0 : (c[m - 1] > 0 ? 1 : -1); }
   Iv enclosure() const {
