@@ -6,6 +6,7 @@
 // (p + q sqrt D) / r. "Within" is decided exactly: the exact value lies in
 // [x^ - bound, x^ + bound] with both ends exact dyadics. The observed error is
 // the MPFR approximation of |x^ - x| (relative error < 2^-240) as a double.
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdio>
@@ -414,6 +415,50 @@ bool fields_from_expansions(const float* q, const core::Ray& ray, const core::Qu
   return true;
 }
 
+// Whether quadric y of a vector repeats quadric x: the same coefficient
+// words, so the same exact values along the same ray, and the same kernel
+// floats, branch and bounds (they are functions of those words; compared
+// anyway, by encoding). Then its checks are x's. Fuzz inputs repeat
+// quadrics often (the mutator duplicates them; crossover and short raw
+// inputs do too): half the quadrics of oracle_judge's grown corpus.
+bool same_quadric(const vectors::Vector& v, const core::Trace& tr, const VectorBounds& b, std::size_t x,
+                  std::size_t y) {
+  if (!core::same_words(v.quads[x], v.quads[y])) return false;
+  const core::QuadTrace &s = tr.quads[x], &t = tr.quads[y];
+  const QuadBounds &p = b.quads[x], &r = b.quads[y];
+  auto same_d = [](double a, double c) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(c); };
+  return s.branch == t.branch && core::bits(s.A) == core::bits(t.A) && core::bits(s.B) == core::bits(t.B) &&
+         core::bits(s.C) == core::bits(t.C) && core::bits(s.disc) == core::bits(t.disc) &&
+         core::bits(s.ds) == core::bits(t.ds) && core::bits(s.t0) == core::bits(t.t0) &&
+         core::bits(s.t1) == core::bits(t.t1) && same_d(p.A, r.A) && same_d(p.B, r.B) && same_d(p.C, r.C) &&
+         same_d(p.disc, r.disc) && same_d(p.ds, r.ds) && same_d(p.t0, r.t0) && same_d(p.t1, r.t1);
+}
+
+// The first earlier quadric with the same coefficient words, through a
+// small open-addressing table of their hashes (n <= 50 < 64 slots).
+struct RepeatTable {
+  static constexpr std::size_t kSlots = 64;
+  std::uint64_t hash[kSlots];
+  std::int32_t index[kSlots];
+  RepeatTable() { std::fill(std::begin(index), std::end(index), -1); }
+  static std::uint64_t hash_of(const float* q) {
+    std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a over the ten words
+    for (std::size_t k = 0; k < core::layout::kCoeffsPerQuad; ++k) h = (h ^ core::bits(q[k])) * 0x100000001b3ULL;
+    return h;
+  }
+  // The earlier quadric with these words, or -1 after recording x.
+  std::int32_t find_or_add(const vectors::Vector& v, std::size_t x) {
+    const std::uint64_t h = hash_of(v.quads[x].data());
+    for (std::size_t s = h % kSlots;; s = (s + 1) % kSlots) {
+      if (index[s] < 0) {
+        hash[s] = h, index[s] = static_cast<std::int32_t>(x);
+        return -1;
+      }
+      if (hash[s] == h && core::same_words(v.quads[static_cast<std::size_t>(index[s])], v.quads[x])) return index[s];
+    }
+  }
+};
+
 }  // namespace
 
 BoundsCheck check_certified(const vectors::Vector& v, const core::Trace& tr, const core::Profile& prof,
@@ -426,11 +471,17 @@ BoundsCheck check_certified(const vectors::Vector& v, const core::Trace& tr, con
   Stage1Lanes lanes;
   if (n > 0) stage1_lanes(v.quads.front().data(), n, v.ray, &lanes);
   std::uint64_t fast = 0, slow = 0;
+  RepeatTable seen;
   for (std::size_t x = 0; x < n; ++x) {
     const float* q = v.quads[x].data();
     const core::QuadTrace& t = tr.quads[x];
     const QuadBounds& qb = b.quads[x];
     auto& f = bc.quads[x];
+    const std::int32_t first = seen.find_or_add(v, x);
+    if (first >= 0 && same_quadric(v, tr, b, static_cast<std::size_t>(first), x)) {
+      f = bc.quads[static_cast<std::size_t>(first)];
+      continue;
+    }
     // Stage 1, then double expansions where they fit, else binary128 and
     // binary128 expansions (the order of fast.hpp second_tier), then GMP.
     const CoeffEnclosure c = coeff_enclosure(fast_coeffs_of(lanes.at(x)));

@@ -189,6 +189,23 @@ TEST(CheckCertified, AgreesWithExactOn50QuadricScenes) {
   EXPECT_GE(fast_share(s), 0.99);
 }
 
+// Repeated quadrics (check_certified copies the checks of the first one):
+// the scenes with quadric k replaced by quadric k % 7 for k >= 7, so every
+// quadric past the seventh repeats one, amid others.
+TEST(CheckCertified, RepeatedQuadricsAgreeWithExact) {
+  const qv::Family* fam = qv::find_family("mixed");
+  ASSERT_NE(fam, nullptr);
+  qv::GenOptions opt;
+  opt.rays = "camera";
+  opt.quads_per_vector = 50;
+  opt.count = 60;
+  std::vector<qv::Vector> vs;
+  fam->generate(opt, [&](const qv::Vector& v) { vs.push_back(v); });
+  for (auto& v : vs)
+    for (std::size_t k = 7; k < v.quads.size(); k += 2) v.quads[k] = v.quads[k % 7];
+  compare_checks(vs, qc::Profile{}, "mixed, 50 quadrics, repeats");
+}
+
 // Every single-surface family with grazing rays (tangent ones among them:
 // exact zero discs and roots that are floats), so the binary128 expansions
 // and GMP decide fields too.
