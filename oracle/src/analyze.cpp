@@ -1,4 +1,5 @@
 // quadcheck oracle: both references, every decision exact (docs/oracle.md).
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -198,6 +199,11 @@ int compare(QuadState& x, Candidate cx, QuadState& y, Candidate cy, const core::
     if (a.hi < b.lo) return ++tally.compares_fast, -1;
     if (a.lo > b.hi) return ++tally.compares_fast, 1;
   }
+  // The same candidate of the same coefficient words (a repeated quadric):
+  // the same exact root.
+  if (!force_exact && cx == cy &&
+      std::equal(x.q, x.q + core::layout::kCoeffsPerQuad, y.q, [](float a, float b) { return core::bits(a) == core::bits(b); }))
+    return ++tally.compares_fast, 0;
   ++tally.compares_exact;
   const ExactQuad& ex = x.exact(ray);
   const ExactQuad& ey = y.exact(ray);
@@ -480,8 +486,19 @@ Analysis analyze_impl(const vectors::Vector& v, const Options& opt, bool want_a,
   Tally tally;
   Stage1Lanes lanes;  // stage 1 of every quadric, SIMD (uninitialised: the filter fills it)
   if (!opt.force_exact && n > 0) stage1_lanes(v.quads.front().data(), n, v.ray, &lanes);
+  RepeatTable seen;
   for (std::size_t x = 0; x < n; ++x) {
     QuadState& s = qs[x];
+    // A repeat of an earlier quadric: its decisions and intervals (not with
+    // force_exact, which decides every quadric on its own).
+    const std::int32_t first = opt.force_exact ? -1 : seen.find_or_add(v, x);
+    if (first >= 0) {
+      s = qs[static_cast<std::size_t>(first)];
+      s.q = v.quads[x].data();
+      ++(s.fast ? tally.quads_fast : tally.quads_exact);
+      if (s.fast && s.tight) ++tally.quads_tight;
+      continue;
+    }
     s.q = v.quads[x].data();
     s.fast = !opt.force_exact && fast_decide(s, lanes.at(x), v.ray, eps);
     if (s.fast) {

@@ -6,7 +6,6 @@
 // (p + q sqrt D) / r. "Within" is decided exactly: the exact value lies in
 // [x^ - bound, x^ + bound] with both ends exact dyadics. The observed error is
 // the MPFR approximation of |x^ - x| (relative error < 2^-240) as a double.
-#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdio>
@@ -420,7 +419,7 @@ bool fields_from_expansions(const float* q, const core::Ray& ray, const core::Qu
 // floats, branch and bounds (they are functions of those words; compared
 // anyway, by encoding). Then its checks are x's. Fuzz inputs repeat
 // quadrics often (the mutator duplicates them; crossover and short raw
-// inputs do too): half the quadrics of oracle_judge's grown corpus.
+// inputs do too).
 bool same_quadric(const vectors::Vector& v, const core::Trace& tr, const VectorBounds& b, std::size_t x,
                   std::size_t y) {
   if (!core::same_words(v.quads[x], v.quads[y])) return false;
@@ -433,31 +432,6 @@ bool same_quadric(const vectors::Vector& v, const core::Trace& tr, const VectorB
          core::bits(s.t1) == core::bits(t.t1) && same_d(p.A, r.A) && same_d(p.B, r.B) && same_d(p.C, r.C) &&
          same_d(p.disc, r.disc) && same_d(p.ds, r.ds) && same_d(p.t0, r.t0) && same_d(p.t1, r.t1);
 }
-
-// The first earlier quadric with the same coefficient words, through a
-// small open-addressing table of their hashes (n <= 50 < 64 slots).
-struct RepeatTable {
-  static constexpr std::size_t kSlots = 64;
-  std::uint64_t hash[kSlots];
-  std::int32_t index[kSlots];
-  RepeatTable() { std::fill(std::begin(index), std::end(index), -1); }
-  static std::uint64_t hash_of(const float* q) {
-    std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a over the ten words
-    for (std::size_t k = 0; k < core::layout::kCoeffsPerQuad; ++k) h = (h ^ core::bits(q[k])) * 0x100000001b3ULL;
-    return h;
-  }
-  // The earlier quadric with these words, or -1 after recording x.
-  std::int32_t find_or_add(const vectors::Vector& v, std::size_t x) {
-    const std::uint64_t h = hash_of(v.quads[x].data());
-    for (std::size_t s = h % kSlots;; s = (s + 1) % kSlots) {
-      if (index[s] < 0) {
-        hash[s] = h, index[s] = static_cast<std::int32_t>(x);
-        return -1;
-      }
-      if (hash[s] == h && core::same_words(v.quads[static_cast<std::size_t>(index[s])], v.quads[x])) return index[s];
-    }
-  }
-};
 
 }  // namespace
 

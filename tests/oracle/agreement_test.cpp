@@ -409,7 +409,8 @@ TEST(Agreement, Binary128TierMatchesExactOnGrazingRays) {
 // and its zero padding), with quadrics of every kind in every position:
 // typical surfaces, certain misses (a ray far from a sphere: the sign
 // shortcut), grazing misses and hits (disc beside its bound: no shortcut),
-// exactly tangent spheres, and random bit patterns. The filter must equal
+// exactly tangent spheres, random bit patterns, and repeats of an earlier
+// quadric word for word (equal candidates). The filter must equal
 // force_exact on every decision and both references, and the bound must be
 // defined; the shortcut must have fired and the grazing ones must have gone
 // past it.
@@ -417,7 +418,7 @@ TEST(Agreement, EveryLanePositionMatchesExact) {
   Rng r{0x1A5E5u};
   Options fast, exact;
   exact.force_exact = true;
-  std::uint64_t mismatches = 0, quads = 0, certain_misses = 0, grazing = 0, misses_fast = 0;
+  std::uint64_t mismatches = 0, quads = 0, certain_misses = 0, grazing = 0, misses_fast = 0, repeats = 0;
   for (int n = 1; n <= 50; ++n)
     for (int rep = 0; rep < 12; ++rep) {
       vectors::Vector v;
@@ -463,6 +464,9 @@ TEST(Agreement, EveryLanePositionMatchesExact) {
           case 2:
             for (auto& w : q) w = r.finite_bits();
             break;
+          case 3:  // a repeat of an earlier quadric, word for word (analyze takes the first one's decisions)
+            if (x > 0) q = v.quads[static_cast<std::size_t>(r.below(x))], ++repeats;
+            break;
           default:
             break;
         }
@@ -493,6 +497,7 @@ TEST(Agreement, EveryLanePositionMatchesExact) {
   EXPECT_GT(certain_misses, 1000u);
   EXPECT_GE(misses_fast, certain_misses);  // the constructed misses (and more) decided by the filter
   EXPECT_GT(grazing, 1000u);
+  EXPECT_GT(repeats, 1000u);
 }
 
 }  // namespace
