@@ -16,12 +16,17 @@
 //                     (docs/error-analysis.md, "Cost")
 //   BM_BoundRunning   the same with BoundMethod::kRunning (running error analysis)
 //   BM_BoundTraced    core::evaluate with trace + oracle::bound: what the judge adds per vector
+//   BM_Check          oracle::check: every field's bound tested exactly (GMP), from the
+//                     precomputed trace, bound and reference (a)
+//   BM_CheckCertified oracle::check_certified, the same decisions from enclosures and
+//                     expansions where they decide (the fuzz target's; docs/oracle.md)
 // Counters: ns/test = time per ray-quadric test (quadrics the kernel loops over);
 // x_core = that time over BM_Core's on the same set (measured once, beside);
 // exact_quads = share of quadrics the filter could not decide; exact_refs = share of references
 // whose words took the MPFR path (outputs_exact); tight_refs = share of references whose words
 // came from the binary128 tier (outputs_tight); exact_hits (BM_Judge) = share
-// of judged hits whose errors needed the exact check_hit (oracle::check_hit_certified).
+// of judged hits whose errors needed the exact check_hit (oracle::check_hit_certified);
+// exact_fields (BM_CheckCertified) = share of per-quadric fields left to GMP.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -44,6 +49,8 @@ struct Set {
   std::vector<qv::Vector> vectors;
   std::vector<qv::Result> results;  // the core's, for BM_Judge
   std::vector<qc::Trace> traces;    // the core's traces (intended profile), for BM_Bound
+  std::vector<qo::VectorBounds> bounds;  // their bounds and references (a), for BM_Check*
+  std::vector<qo::Reference> refs;
   double tests = 0;                 // ray-quadric tests per pass
   double core_ns_per_test = 0;      // BM_Core's figure, measured once
 };
@@ -87,6 +94,8 @@ const Set& get_set(std::int64_t which) {
     const qc::Output o = qc::evaluate(v.input(), qc::Profile{}, &tr);
     s.traces.push_back(tr);
     s.results.push_back(qv::core_result(v.id, o, "intended"));
+    s.bounds.push_back(qo::bound(v, tr, qc::Profile{}));
+    s.refs.push_back(qo::reference(v, qo::Which::kExactKernel));
   }
   // BM_Core's time per pass, for the ratio: the best of a few ~0.1 s rounds.
   const int passes = std::max(1, static_cast<int>(2e7 / std::max(1.0, s.tests)));
@@ -96,7 +105,7 @@ const Set& get_set(std::int64_t which) {
   return s;
 }
 
-enum class Job { kCore, kReferenceA, kAnalyze, kJudge, kBound, kBoundRunning, kBoundTraced };
+enum class Job { kCore, kReferenceA, kAnalyze, kJudge, kBound, kBoundRunning, kBoundTraced, kCheck, kCheckCertified };
 
 void run(benchmark::State& state, Job job, bool force_exact) {
   const Set& s = get_set(state.range(0));
@@ -138,6 +147,16 @@ void run(benchmark::State& state, Job job, bool force_exact) {
           benchmark::DoNotOptimize(b.t);
           break;
         }
+        case Job::kCheck: {
+          const qo::BoundsCheck c = qo::check(v, s.traces[i], opt.profile, s.bounds[i]);
+          benchmark::DoNotOptimize(c.defined);
+          break;
+        }
+        case Job::kCheckCertified: {
+          const qo::BoundsCheck c = qo::check_certified(v, s.traces[i], opt.profile, s.bounds[i], s.refs[i]);
+          benchmark::DoNotOptimize(c.defined);
+          break;
+        }
         case Job::kBoundTraced: {
           qc::Trace tr;
           const qc::Output o = qc::evaluate(v.input(), opt.profile, &tr);
@@ -163,6 +182,8 @@ void run(benchmark::State& state, Job job, bool force_exact) {
   if (refs > 0) state.counters["tight_refs"] = static_cast<double>(c.outputs_tight) / refs;
   const double hits = static_cast<double>(c.hits_fast + c.hits_exact);
   if (hits > 0) state.counters["exact_hits"] = static_cast<double>(c.hits_exact) / hits;
+  const double fields = static_cast<double>(c.fields_fast + c.fields_exact);
+  if (fields > 0) state.counters["exact_fields"] = static_cast<double>(c.fields_exact) / fields;
 }
 
 void BM_Core(benchmark::State& st) { run(st, Job::kCore, false); }
@@ -172,6 +193,8 @@ void BM_Judge(benchmark::State& st) { run(st, Job::kJudge, false); }
 void BM_Bound(benchmark::State& st) { run(st, Job::kBound, false); }
 void BM_BoundRunning(benchmark::State& st) { run(st, Job::kBoundRunning, false); }
 void BM_BoundTraced(benchmark::State& st) { run(st, Job::kBoundTraced, false); }
+void BM_Check(benchmark::State& st) { run(st, Job::kCheck, false); }
+void BM_CheckCertified(benchmark::State& st) { run(st, Job::kCheckCertified, false); }
 void BM_ReferenceAExact(benchmark::State& st) { run(st, Job::kReferenceA, true); }
 void BM_AnalyzeExact(benchmark::State& st) { run(st, Job::kAnalyze, true); }
 void BM_JudgeExact(benchmark::State& st) { run(st, Job::kJudge, true); }
@@ -183,6 +206,8 @@ BENCHMARK(BM_Judge)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Bound)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BoundRunning)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BoundTraced)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Check)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_CheckCertified)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReferenceAExact)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_AnalyzeExact)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_JudgeExact)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);

@@ -9,6 +9,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -327,8 +328,55 @@ int defined_fields(Branch br, int sa, int sd) {
 
 // The fields in `todo` that one tier's enclosures decide (certified_field);
 // returns their mask.
+// The sign of a sum of doubles, exactly (an expansion; no overflow: the
+// callers' values are below 2^800).
+int sign_of_sum(std::initializer_list<double> xs) {
+  ExpansionD e;
+  for (const double x : xs) e.add(x);
+  return e.sign();
+}
+
+// certified_field for stage 1's own form of A, B, C and disc: the exact
+// value x within e of the double m, the reals [m - e, m + e] (bound()'s
+// kEnclosure form, bounds.cpp dist_around: its bound is |kf - m| + e
+// rounded up, so the outward-rounded interval of coeff_enclosure, an ulp of
+// m wider, could never show it holds). kf - m = s + err exactly (TwoSum);
+// |kf - x| lies in [|s + err| - e, |s + err| + e]; "within" and "kf outside"
+// are signs of sums of these doubles, taken exactly. False: undecided.
+bool certified_field_around(float kf, double bound, double m, double e, FieldCheck* out) {
+  if (!std::isfinite(m) || !std::isfinite(e) || !(bound >= 0)) return false;
+  FieldCheck fc;
+  fc.defined = true;
+  fc.bound = bound;
+  fc.exact = m;
+  if (!std::isfinite(kf)) {
+    fc.observed = kInf;
+    fc.within = bound == kInf;
+    *out = fc;
+    return true;
+  }
+  const double k = kf, s = k - m, bb = s - k, err = (k - (s - bb)) - (m + bb);
+  if (e == 0 && s == 0) {  // x = m = kf (s == 0 only when k == m: err is 0)
+    fc.observed = 0, fc.within = true;
+    *out = fc;
+    return true;
+  }
+  const double sg = s > 0 ? 1 : -1, as = sg * s, ae = sg * err;  // |kf - m| = as + ae
+  if (sign_of_sum({as, ae, -e}) <= 0) return false;       // kf may be x: only exact arithmetic tells
+  if (!(2 * e <= 0x1p-11 * as)) return false;             // the distance to 2^-10 relative
+  if (bound == kInf || sign_of_sum({bound, -as, -ae, -e}) >= 0) fc.within = true;
+  else if (sign_of_sum({as, ae, -e, -bound}) > 0) fc.within = false;
+  else return false;
+  fc.observed = fc.within ? dmin(as, bound) : as;
+  *out = fc;
+  return true;
+}
+
+// With stage 1's coefficients fc (tier 1), A, B, C and disc are decided in
+// their midpoint-radius form (certified_field_around); the roots, and every
+// field of the other tiers, from intervals.
 int fields_from(const core::QuadTrace& t, const QuadBounds& qb, const CoeffEnclosure& c, int todo,
-                std::array<FieldCheck, kQuadFields>& f) {
+                std::array<FieldCheck, kQuadFields>& f, const FastCoeffs* fc = nullptr) {
   const float kf[kQuadFields] = {t.A, t.B, t.C, t.disc, t.ds, t.t0, t.t1};
   const double bd[kQuadFields] = {qb.A, qb.B, qb.C, qb.disc, qb.ds, qb.t0, qb.t1};
   Iv x[kQuadFields] = {c.A, c.B, c.C, c.D, {}, {}, {}};
@@ -338,6 +386,12 @@ int fields_from(const core::QuadTrace& t, const QuadBounds& qb, const CoeffEnclo
     else todo &= 0b1111;
   }
   int done = 0;
+  if (fc) {
+    const double m[4] = {fc->A, fc->B, fc->C, fc->D}, e[4] = {fc->eA, fc->eB, fc->eC, fc->eD};
+    for (std::size_t k = 0; k < 4; ++k)
+      if ((todo >> k & 1) && certified_field_around(kf[k], bd[k], m[k], e[k], &f[k])) done |= 1 << k;
+    todo &= ~0b1111;
+  }
   for (std::size_t k = 0; k < kQuadFields; ++k)
     if ((todo >> k & 1) && certified_field(kf[k], bd[k], x[k], &f[k])) done |= 1 << k;
   return done;
@@ -396,7 +450,15 @@ template <typename E>
 bool fields_from_expansions(const float* q, const core::Ray& ray, const core::QuadTrace& t, const QuadBounds& qb,
                             int& need, int& done, std::array<FieldCheck, kQuadFields>& f) {
   E ea, eb, ec, ed;
-  if (!coeff_expansions(q, ray, ea, eb, ec, ed)) return false;
+  // disc and the roots need all four; A, B or C alone only their own.
+  if (need < 0 || (need & ~done & 0b1111000)) {
+    if (!coeff_expansions(q, ray, ea, eb, ec, ed)) return false;
+  } else {
+    const TermsOf<E> terms(q, ray);
+    if (need & ~done & 1) terms.A(ea);
+    if (need & ~done & 2) terms.B(eb);
+    if (need & ~done & 4) terms.C(ec);
+  }
   if (need < 0) need = defined_fields(t.branch, ea.sign(), ed.sign());
   const float kf[4] = {t.A, t.B, t.C, t.disc};
   const double bd[4] = {qb.A, qb.B, qb.C, qb.disc};
@@ -458,9 +520,10 @@ BoundsCheck check_certified(const vectors::Vector& v, const core::Trace& tr, con
     }
     // Stage 1, then double expansions where they fit, else binary128 and
     // binary128 expansions (the order of fast.hpp second_tier), then GMP.
-    const CoeffEnclosure c = coeff_enclosure(fast_coeffs_of(lanes.at(x)));
+    const FastCoeffs fc = fast_coeffs_of(lanes.at(x));
+    const CoeffEnclosure c = coeff_enclosure(fc);
     int need = defined_fields(t.branch, c.sa, c.sd);
-    int done = fields_from(t, qb, c, need < 0 ? 0b1111 : need, f);
+    int done = fields_from(t, qb, c, need < 0 ? 0b1111 : need, f, &fc);
     const bool open = need < 0 || done != need;
     if (open && !fields_from_expansions<ExpansionD>(q, v.ray, t, qb, need, done, f)) {
       const CoeffEnclosure c2 = tight_coeffs(q, v.ray);

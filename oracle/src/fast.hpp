@@ -483,6 +483,22 @@ inline void abc_expansions(const float* q, const core::Ray& ray, E& A, E& B, E& 
   t.A(A), t.B(B), t.C(C);
 }
 
+// disc = B B - 4 A C from the expansions of A, B and C; false when its
+// 2 (m_B^2 + m_A m_C) terms would not fit the storage. (B_x B_y and B_y B_x
+// are one term 2 B_x B_y: the factor 2 is exact.)
+template <typename E>
+inline bool disc_expansion(const E& A, const E& B, const E& C, E& D) {
+  if (2 * (B.m * B.m + A.m * C.m) > E::kCap) return false;
+  typename E::Value p, r;
+  for (int x = 0; x < B.m; ++x) {
+    two_prod(B.c[x], B.c[x], &p, &r), D.add(p), D.add(r);
+    for (int y = x + 1; y < B.m; ++y) two_prod(2 * B.c[x], B.c[y], &p, &r), D.add(p), D.add(r);
+  }
+  for (int x = 0; x < A.m; ++x)
+    for (int y = 0; y < C.m; ++y) two_prod(-4 * A.c[x], C.c[y], &p, &r), D.add(p), D.add(r);  // -4 a exact
+  return true;
+}
+
 // The exact A, B, C and disc as expansions. False when disc's
 // 2 (m_B^2 + m_A m_C) terms would not fit the expansion's storage (A, B, C
 // with many components: the caller falls back to GMP).
@@ -496,13 +512,7 @@ inline bool coeff_expansions(const float* q, const core::Ray& ray, E& A, E& B, E
   // components as terms added.
   if (2 * B.m * B.m > E::kCap) return false;
   t.A(A), t.C(C);
-  if (2 * (B.m * B.m + A.m * C.m) > E::kCap) return false;
-  typename E::Value p, r;
-  for (int x = 0; x < B.m; ++x)
-    for (int y = 0; y < B.m; ++y) two_prod(B.c[x], B.c[y], &p, &r), D.add(p), D.add(r);
-  for (int x = 0; x < A.m; ++x)
-    for (int y = 0; y < C.m; ++y) two_prod(-4 * A.c[x], C.c[y], &p, &r), D.add(p), D.add(r);  // -4 a exact
-  return true;
+  return disc_expansion(A, B, C, D);
 }
 
 // The exact signs and enclosures of A, B, C and disc (above); false as
