@@ -23,6 +23,9 @@ if(QUADCHECK_LIBFUZZER)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/nightly_test.sh ${PROJECT_BINARY_DIR})
   set_tests_properties(fuzz_nightly_script PROPERTIES LABELS "fuzz;nightly;nightly-fuzz" TIMEOUT 900)
 endif()
+# The error-magnitude features' helpers (fuzz_mutator.hpp) against plain spellings.
+quadcheck_add_test(NAME test_fuzz_features SOURCES mutator_test.cpp
+                   LIBS quadcheck::vectors quadcheck::core LABELS unit)
 # The reader of the targets' libFuzzer options files (fuzz/<name>.options).
 add_test(NAME fuzz_options_script COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/options_test.sh)
 set_tests_properties(fuzz_options_script PROPERTIES LABELS "fuzz;unit" TIMEOUT 60)

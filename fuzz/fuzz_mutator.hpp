@@ -28,6 +28,7 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -280,18 +281,21 @@ inline bool mutator_off() {
 // ---- Error-magnitude features ------------------------------------------------
 
 // Bucket 0..33 of a non-negative count: its bit length (0 for 0), 33 for NaN/huge.
+// (x in [1, 2^32) is a normal double: its bit length is its exponent + 1,
+// read from the encoding; the targets call this per field of every quadric.)
 inline std::size_t bit_bucket(double x) {
   if (!(x >= 0)) return 33;
   if (x < 1) return 0;
   if (x >= 4294967296.0) return 33;
-  return static_cast<std::size_t>(std::ilogb(x)) + 1;
+  return static_cast<std::size_t>((std::bit_cast<std::uint64_t>(x) >> 52) - 1023) + 1;
 }
 
-// The error in ulps of the kernel's float kf: observed / ulp(kf).
+// The error in ulps of the kernel's float kf: observed / ulp(kf), the ulp
+// being the step from |kf| to the next float up (its encoding + 1).
 inline double error_ulps(float kf, double observed) {
   if (!std::isfinite(kf) || !(observed >= 0)) return -1;
-  const float up = std::nextafter(std::fabs(kf), INFINITY);
-  const double ulp = static_cast<double>(up) - static_cast<double>(std::fabs(kf));
+  const std::uint32_t mag = std::bit_cast<std::uint32_t>(kf) & 0x7FFF'FFFFu;
+  const double ulp = static_cast<double>(std::bit_cast<float>(mag + 1)) - static_cast<double>(std::bit_cast<float>(mag));
   return ulp > 0 ? observed / ulp : -1;
 }
 

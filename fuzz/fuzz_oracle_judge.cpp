@@ -198,7 +198,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   oracle::BoundsCheck c;
   try {
-    c = oracle::check_certified(v, tr, prof, b, j.exact_kernel);
+    c = oracle::check_certified(v, tr, prof, b, j.exact_kernel, j.bound_applies ? &j.hit_errors : nullptr);
     if (v.num_quads <= static_cast<std::int32_t>(kExactCheckQuads)) {
       const std::string diff = oracle::certified_mismatch(c, oracle::check(v, tr, prof, b));
       if (!diff.empty()) qf::fail(kTarget, "check_certified differs from check: " + diff + context(v, prof));

@@ -498,7 +498,7 @@ bool same_quadric(const vectors::Vector& v, const core::Trace& tr, const VectorB
 }  // namespace
 
 BoundsCheck check_certified(const vectors::Vector& v, const core::Trace& tr, const core::Profile& prof,
-                            const VectorBounds& b, const Reference& ref_a) {
+                            const VectorBounds& b, const Reference& ref_a, const HitCheck* hit) {
   BoundsCheck bc;
   if (!b.defined || domain_of(v) != Domain::kOk) return bc;
   bc.defined = true;
@@ -554,7 +554,7 @@ BoundsCheck check_certified(const vectors::Vector& v, const core::Trace& tr, con
   cells().fields_fast.fetch_add(fast, std::memory_order_relaxed);
   cells().fields_exact.fetch_add(slow, std::memory_order_relaxed);
   if (tr.index < 0) return bc;
-  const HitCheck h = check_hit_certified(v, tr, prof, b, ref_a);
+  const HitCheck h = hit ? *hit : check_hit_certified(v, tr, prof, b, ref_a);
   bc.same_hit = h.same_hit;
   bc.t = h.t;
   bc.point = h.point;

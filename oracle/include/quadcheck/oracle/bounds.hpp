@@ -173,24 +173,6 @@ struct BoundsCheck {
 BoundsCheck check(const vectors::Vector& v, const core::Trace& trace, const core::Profile& profile,
                   const VectorBounds& b);
 
-// check() without big numbers where a certified cheap computation decides:
-// the same `defined` and `within` for every field (decided exactly), the
-// observed error within 2^-10 relative of check()'s (exactly 0 where it is
-// 0), `exact` the middle of the enclosure that decided. Each per-quadric
-// field comes from stage 1's enclosure, else the binary128 tier's, else
-// (A, B, C, disc) binary128 expansions, else GMP as in check()
-// (Counters::fields_fast / fields_exact); the hit as check_hit_certified.
-// `ref_a` is reference (a) of v under the profile (a Judgement's
-// exact_kernel). For the fuzz targets and the nightly job, where check()'s
-// GMP on every field is most of the time (docs/fuzzing.md).
-BoundsCheck check_certified(const vectors::Vector& v, const core::Trace& trace, const core::Profile& profile,
-                            const VectorBounds& b, const Reference& ref_a);
-// Where a check_certified (or check_hit_certified) field differs from the
-// exact one beyond that promise, in words; empty when it keeps it. The
-// second form names the first such field of a whole check.
-std::string certified_mismatch(const FieldCheck& certified, const FieldCheck& exact);
-std::string certified_mismatch(const BoundsCheck& certified, const BoundsCheck& exact);
-
 // The hit's fields alone (t, point, normal), exactly as check() does them:
 // one exact quadric (the winner), so cheap enough for every judged vector
 // (judge() uses it). `ref_a` is reference (a) of v under the profile.
@@ -211,5 +193,28 @@ HitCheck check_hit(const vectors::Vector& v, const core::Trace& trace, const cor
 // Counters::hits_fast / hits_exact count the two paths.
 HitCheck check_hit_certified(const vectors::Vector& v, const core::Trace& trace, const core::Profile& profile,
                              const VectorBounds& b, const Reference& ref_a);
+
+// check() without big numbers where a certified cheap computation decides:
+// the same `defined` and `within` for every field (decided exactly), the
+// observed error within 2^-10 relative of check()'s (exactly 0 where it is
+// 0), `exact` the middle of the enclosure that decided. Each per-quadric
+// field comes from stage 1's enclosure (A .. disc in its midpoint-radius
+// form, bound()'s own), else exact expansions in double, else the binary128
+// tier and binary128 expansions, else GMP as in check()
+// (Counters::fields_fast / fields_exact); a quadric that repeats an earlier
+// one word for word takes its checks; the hit as check_hit_certified.
+// `ref_a` is reference (a) of v under the profile (a Judgement's
+// exact_kernel); `hit`, when given, is check_hit_certified's answer for the
+// same trace and bounds (a Judgement's hit_errors), taken as the hit's
+// fields instead of computing it again. For the fuzz targets and the
+// nightly job, where check()'s GMP on every field was most of the time
+// (docs/fuzzing.md).
+BoundsCheck check_certified(const vectors::Vector& v, const core::Trace& trace, const core::Profile& profile,
+                            const VectorBounds& b, const Reference& ref_a, const HitCheck* hit = nullptr);
+// Where a check_certified (or check_hit_certified) field differs from the
+// exact one beyond that promise, in words; empty when it keeps it. The
+// second form names the first such field of a whole check.
+std::string certified_mismatch(const FieldCheck& certified, const FieldCheck& exact);
+std::string certified_mismatch(const BoundsCheck& certified, const BoundsCheck& exact);
 
 }  // namespace quadcheck::oracle
