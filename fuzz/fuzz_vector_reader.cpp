@@ -4,13 +4,16 @@
 // "fuzz-input.jsonl", read twice through the quadcheck readers
 // (quadcheck/vectors/io.hpp) from memory (InputBuffer: the file readers' own
 // line loop and parser, without the file): once as a vector file
-// (VectorReader), once as a result file (ResultReader).
+// (VectorReader), once as a result file (ResultReader). The readers are
+// opened with NoThrow: they keep the InputError that the throwing calls
+// would throw (the same object: one implementation), so bad input, the
+// common case here, costs no exception.
 //
 // Asserts (abort on failure):
-//  * reading gives records and ends normally, or throws an InputError whose
-//    what() is "<name>:<line>: <message>" with <name> the file, <line> the
-//    error's line() (1 <= line <= the file's line count + 1) and a message
-//    without a newline; any other exception, or a crash, is a failure;
+//  * reading gives records and ends normally, or stops with an InputError
+//    (error()) whose what() is "<name>:<line>: <message>" with <name> the
+//    file, <line> the error's line() (1 <= line <= the file's line count + 1)
+//    and a message without a newline; any exception, or a crash, is a failure;
 //  * the records read (all of them, or those before the error), written as
 //    RecordWriter writes a file (the provenance header read, if any, then
 //    one append_*_line per record, each with its newline) and read back from
@@ -90,19 +93,18 @@ std::vector<Record> read_all(std::string_view bytes, std::size_t lines, const ch
                              std::optional<qv::Provenance>& prov) {
   std::vector<Record> got;
   try {
-    Reader r(qv::InputBuffer{bytes, kName});
+    Reader r(qv::InputBuffer{bytes, kName}, qv::NoThrow{});
     prov = r.provenance();
     Record rec;
-    while (got.size() < kMaxRecords && r.next(rec)) {
+    while (got.size() < kMaxRecords && r.try_next(rec)) {
       if (r.line() < 1 || r.line() > lines)
         fail(kTarget, std::string("reading as ") + as + ": record on line " + std::to_string(r.line()) +
                           " of a file of " + std::to_string(lines) + " lines");
       got.push_back(rec);
     }
-  } catch (const qv::InputError& e) {
-    check_error(e, kName, lines, as);
+    if (r.error()) check_error(*r.error(), kName, lines, as);
   } catch (const std::exception& e) {
-    fail(kTarget, std::string("reading as ") + as + ": not an InputError: " + e.what());
+    fail(kTarget, std::string("reading as ") + as + ": an exception from a NoThrow reader: " + e.what());
   }
   return got;
 }
@@ -114,7 +116,9 @@ void round_trip(const std::uint8_t* data, std::size_t size, const char* kind) {
   const std::vector<Record> got = read_all<Reader, Record>(bytes, line_count(data, size), kind, prov);
   if (got.empty()) return;
 
-  const qv::Provenance header = prov ? *prov : qv::make_provenance(kind, "fuzz_vector_reader", 0, "{}");
+  // The header of a file read without one: made once per kind.
+  static const qv::Provenance made = qv::make_provenance(kind, "fuzz_vector_reader", 0, "{}");
+  const qv::Provenance& header = prov ? *prov : made;
   std::string written;
   try {
     written = qv::format_provenance_line(header);
@@ -129,10 +133,11 @@ void round_trip(const std::uint8_t* data, std::size_t size, const char* kind) {
   std::optional<qv::Provenance> prov2;
   std::vector<Record> again;
   try {
-    Reader r(qv::InputBuffer{written, "written.jsonl"});
+    Reader r(qv::InputBuffer{written, "written.jsonl"}, qv::NoThrow{});
     prov2 = r.provenance();
     Record rec;
-    while (r.next(rec)) again.push_back(rec);
+    while (r.try_next(rec)) again.push_back(rec);
+    if (r.error()) fail(kTarget, std::string("re-reading the written ") + kind + " failed: " + r.error()->what());
   } catch (const std::exception& e) {
     fail(kTarget, std::string("re-reading the written ") + kind + " failed: " + e.what());
   }

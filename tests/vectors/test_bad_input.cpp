@@ -52,6 +52,24 @@ std::string read_error(const std::string& content, const std::string& name) {
   const auto from_memory = drain([&] { return Reader(qv::InputBuffer{content, path}); });
   EXPECT_EQ(from_file.first, from_memory.first) << "file and memory readers disagree";
   EXPECT_EQ(from_file.second, from_memory.second) << "file and memory readers disagree";
+  // The reader that keeps its error (NoThrow) must stop at the same record
+  // with the very error the throwing one throws, and throw nothing.
+  std::string kept = "no error";
+  std::vector<std::pair<std::string, std::size_t>> kept_seen;
+  try {
+    Reader r(qv::InputBuffer{content, path}, qv::NoThrow{});
+    Record rec;
+    while (r.try_next(rec)) kept_seen.emplace_back(rec.id, r.line());
+    EXPECT_FALSE(r.try_next(rec)) << "a reader that stopped gave another record";
+    if (r.error()) {
+      kept = std::string(r.error()->what()).substr(dir.path().string().size() + 1);
+      EXPECT_EQ(r.error()->what(), r.error()->file() + ":" + std::to_string(r.error()->line()) + ": " + r.error()->message());
+    }
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "a NoThrow reader threw: " << e.what();
+  }
+  EXPECT_EQ(kept, from_file.first) << "the NoThrow reader disagrees";
+  EXPECT_EQ(kept_seen, from_file.second) << "the NoThrow reader disagrees";
   return from_file.first;
 }
 
@@ -238,6 +256,46 @@ TEST(BadInput, Headers) {
   EXPECT_EQ(vector_error(R"({"quadcheck":{"kind":"vectors"},"id":"x"})" "\n" + kGood + "\n"),
             "v.jsonl:1: bad provenance header: must be {\"quadcheck\": {...}} alone");
   EXPECT_EQ(vector_error(R"({"quadcheck":{"kind":"vec)" "\n" + kGood + "\n").rfind("v.jsonl:1: malformed JSON: ", 0), 0u);
+}
+
+// Header lines are read by a SAX handler (vectors/src/parse.cpp) that must
+// answer as a DOM would: a repeated key's last value counts (a later
+// "quadcheck" object replaces the earlier one whole), keys it does not know
+// and their nested values are ignored, "params" keeps the DOM's text (keys
+// sorted, the last of a repeated key), and the checks run in a fixed order
+// (alone, kind, generator, tool_version, date, seed, params).
+TEST(BadInput, HeadersAsTheDomReadsThem) {
+  auto header = [](const std::string& line) {
+    const std::string content = line + "\n" + kGood + "\n";
+    qv::VectorReader r(qv::InputBuffer{content, "v.jsonl"});
+    EXPECT_TRUE(r.provenance().has_value());
+    const qv::Provenance p = r.provenance().value_or(qv::Provenance{});
+    return p.kind + "|" + p.generator + "|" + std::to_string(p.seed) + "|" + p.tool_version + "|" + p.date + "|" +
+           p.params;
+  };
+  auto bad = [](const std::string& line) { return vector_error(line + "\n" + kGood + "\n"); };
+  const std::string pre = "v.jsonl:1: bad provenance header: ";
+  EXPECT_EQ(header(R"({"quadcheck":{"kind":"results"},"quadcheck":{"kind":"vectors","seed":3}})"), "vectors||3|||{}");
+  EXPECT_EQ(bad(R"({"quadcheck":{"kind":"vectors"},"quadcheck":5})"), pre + "must be {\"quadcheck\": {...}} alone");
+  EXPECT_EQ(bad(R"({"quadcheck":{"kind":"vectors"},"x":{"quadcheck":1}})"), pre + "must be {\"quadcheck\": {...}} alone");
+  EXPECT_EQ(bad(R"({"quadcheck":{"kind":"vectors","kind":7}})"), pre + "\"kind\" must be a string");
+  EXPECT_EQ(bad(R"({"quadcheck":{}})"), pre + "\"kind\" must be a string");
+  EXPECT_EQ(header(R"({"quadcheck":{"kind":7,"kind":"vectors","generator":"g","generator":"h"}})"), "vectors|h|0|||{}");
+  EXPECT_EQ(bad(R"({"quadcheck":{"kind":"vectors","seed":1,"seed":2.0}})"), pre + "\"seed\" must be an unsigned integer");
+  EXPECT_EQ(header(R"({"quadcheck":{"kind":"vectors","seed":18446744073709551615}})"),
+            "vectors||18446744073709551615|||{}");
+  EXPECT_EQ(bad(R"({"quadcheck":{"kind":"vectors","seed":18446744073709551616}})"),
+            pre + "\"seed\" must be an unsigned integer");
+  EXPECT_EQ(header(R"({"quadcheck":{"kind":"vectors","params":{"b":[1,{"c":true}],"a":null,"b":2.50}}})"),
+            R"(vectors||0|||{"a":null,"b":2.5})");
+  EXPECT_EQ(bad(R"({"quadcheck":{"kind":"vectors","params":{"x":1},"params":[]}})"), pre + "\"params\" must be an object");
+  EXPECT_EQ(header(R"({"quadcheck":{"kind":"vectors","other":{"kind":5,"params":3},"date":"d"}})"), "vectors||0||d|{}");
+  // The order: kind, generator (before date), seed before params.
+  EXPECT_EQ(bad(R"({"quadcheck":{"generator":5,"kind":"vectors"}})"), pre + "\"generator\" must be a string");
+  EXPECT_EQ(bad(R"({"quadcheck":{"kind":"vectors","date":null,"generator":[]}})"), pre + "\"generator\" must be a string");
+  EXPECT_EQ(bad(R"({"quadcheck":{"kind":"vectors","seed":-1,"params":[]}})"), pre + "\"seed\" must be an unsigned integer");
+  // Malformed JSON after a semantic error is still malformed JSON.
+  EXPECT_EQ(bad(R"({"quadcheck":{"kind":5,"params":{}} ,})").rfind("v.jsonl:1: malformed JSON: ", 0), 0u);
 }
 
 TEST(BadInput, Results) {

@@ -1,16 +1,19 @@
 // quadcheck vectors: parsing vector, result and header lines.
 //
 // Vector lines go through nlohmann's SAX interface straight into the Vector
-// (no DOM, buffers reused): they are the big ones. Result lines go through a
-// SAX handler too (no DOM: one std::map per line was most of their cost);
-// header lines (at most one per file) go through the DOM.
+// (no DOM, buffers reused): they are the big ones. Result lines and header
+// lines go through SAX handlers too, which answer as a DOM of the line would
+// (a DOM per line was most of their cost); only a header's "params" object
+// is built as a DOM, for its canonical text.
 #include <array>
 #include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -366,36 +369,6 @@ class FastScan {
   const char* end_;
 };
 
-// ---- DOM helpers for results and headers -------------------------------------
-
-// nlohmann's DOM builder, with a parse error kept instead of thrown (the
-// same exception object json::parse would throw, so the same message);
-// throwing costs more than parsing a line, and most bad input has one.
-class DomSax : public nlohmann::detail::json_sax_dom_parser<json> {
- public:
-  explicit DomSax(json& j) : json_sax_dom_parser(j, false) {}
-  template <typename Exception>
-  bool parse_error(std::size_t, const std::string&, const Exception& ex) {
-    what_ = ex.what();
-    return false;
-  }
-  const std::string& what() const { return what_; }
-
- private:
-  std::string what_;
-};
-
-std::optional<LineError> dom_parse(std::string_view text, json& j) {
-  try {
-    DomSax sax(j);
-    if (!json::sax_parse(text.begin(), text.end(), &sax, json::input_format_t::json, true))
-      return syntax_error(sax.what());
-  } catch (const json::exception& e) {
-    return syntax_error(e.what());
-  }
-  return std::nullopt;
-}
-
 LineError semantic(std::string m) { return {false, std::move(m)}; }
 
 std::optional<core::Status> status_from_name(std::string_view s) {
@@ -641,6 +614,176 @@ class ResultSax : public SaxTypes {
   std::string what_;
 };
 
+// ---- The header SAX handler ---------------------------------------------------
+//
+// The provenance header {"quadcheck": {...}} without a DOM of the line: as
+// the DOM would, a repeated key's last value counts (a later "quadcheck"
+// object replaces the earlier one whole), other keys inside the object are
+// ignored, and malformed JSON anywhere in the line is reported first;
+// finish() then checks the DOM version's conditions in its order with its
+// messages. The value of "params", when an object, is built as a DOM (by
+// nlohmann's own builder, fed the same events) for its dump().
+class HeaderSax : public SaxTypes {
+ public:
+  bool null() { return forwarding() ? dom_->null() : scalar(kTypeNull); }
+  bool boolean(bool b) { return forwarding() ? dom_->boolean(b) : scalar(kTypeBoolean); }
+  bool number_integer(number_integer_t x) { return forwarding() ? dom_->number_integer(x) : scalar(kTypeNumber); }
+  bool number_unsigned(number_unsigned_t x) {
+    if (forwarding()) return dom_->number_unsigned(x);
+    if (Slot* s = slot(kTypeNumber)) {
+      s->is_unsigned = true;
+      s->unsigned_value = x;
+    }
+    return true;
+  }
+  bool number_float(number_float_t x, const string_t& t) {
+    return forwarding() ? dom_->number_float(x, t) : scalar(kTypeNumber);
+  }
+  bool string(string_t& t) {
+    if (forwarding()) return dom_->string(t);
+    if (Slot* s = slot(kTypeString)) s->text = std::move(t);
+    return true;
+  }
+  bool binary(binary_t& b) { return forwarding() ? dom_->binary(b) : scalar(kTypeBinary); }
+
+  bool start_object(std::size_t n) {
+    if (forwarding()) return ++forward_, dom_->start_object(n);
+    if (skip_) return ++skip_, true;
+    if (depth_ == 0) {
+      depth_ = 1;
+      top_object_ = true;
+      return true;
+    }
+    if (depth_ == 1 && top_key_quadcheck_) {
+      // A (later) "quadcheck" object: it replaces any earlier one whole.
+      quadcheck_type_ = kTypeObject;
+      for (Slot* s : {&kind_, &generator_, &tool_version_, &date_, &seed_, &params_}) *s = Slot{};
+      depth_ = 2;
+      return true;
+    }
+    if (depth_ == 2 && key_ == &params_) {
+      slot(kTypeObject);
+      params_dom_ = json();
+      dom_.emplace(params_dom_, false);
+      forward_ = 1;
+      return dom_->start_object(n);
+    }
+    value(kTypeObject);
+    skip_ = 1;
+    return true;
+  }
+  bool end_object() {
+    if (forwarding()) return --forward_, dom_->end_object();
+    if (skip_) return --skip_, true;
+    --depth_;
+    return true;
+  }
+  bool start_array(std::size_t n) {
+    if (forwarding()) return ++forward_, dom_->start_array(n);
+    if (skip_) return ++skip_, true;
+    value(kTypeArray);
+    skip_ = 1;
+    return true;
+  }
+  bool end_array() {
+    if (forwarding()) return --forward_, dom_->end_array();
+    if (skip_) return --skip_, true;
+    return true;  // (only skipped arrays are entered)
+  }
+  bool key(string_t& k) {
+    if (forwarding()) return dom_->key(k);
+    if (skip_) return true;
+    if (depth_ == 1) {
+      top_key_quadcheck_ = k == "quadcheck";
+      if (!top_key_quadcheck_) other_top_key_ = true;
+    } else {
+      key_ = k == "kind"           ? &kind_
+             : k == "generator"    ? &generator_
+             : k == "tool_version" ? &tool_version_
+             : k == "date"         ? &date_
+             : k == "seed"         ? &seed_
+             : k == "params"       ? &params_
+                                   : nullptr;
+    }
+    return true;
+  }
+  template <typename Exception>
+  bool parse_error(std::size_t, const std::string&, const Exception& ex) {
+    what_ = ex.what();
+    return false;
+  }
+  const std::string& what() const { return what_; }
+
+  // After a successful parse: the checks of a header, in order.
+  std::optional<LineError> finish(Provenance& out) {
+    const std::string bad = "bad provenance header: ";
+    if (!top_object_ || other_top_key_ || quadcheck_type_ != kTypeObject)
+      return semantic(bad + "must be {\"quadcheck\": {...}} alone");
+    out = Provenance{};
+    if (kind_.type != kTypeString) return semantic(bad + "\"kind\" must be a string");
+    out.kind = std::move(kind_.text);
+    for (auto [key, src, dst] : {std::tuple{"generator", &generator_, &out.generator},
+                                 std::tuple{"tool_version", &tool_version_, &out.tool_version},
+                                 std::tuple{"date", &date_, &out.date}}) {
+      if (!src->type) continue;
+      if (src->type != kTypeString) return semantic(bad + "\"" + key + "\" must be a string");
+      *dst = std::move(src->text);
+    }
+    if (seed_.type) {
+      if (!seed_.is_unsigned) return semantic(bad + "\"seed\" must be an unsigned integer");
+      out.seed = seed_.unsigned_value;
+    }
+    out.params = "{}";
+    if (params_.type) {
+      if (params_.type != kTypeObject) return semantic(bad + "\"params\" must be an object");
+      out.params = params_dom_.dump();
+    }
+    return std::nullopt;
+  }
+
+ private:
+  // The last value of one key of the "quadcheck" object: its json_type
+  // (nullptr: absent), and its text or unsigned value.
+  struct Slot {
+    const char* type = nullptr;
+    std::string text;
+    bool is_unsigned = false;
+    std::uint64_t unsigned_value = 0;
+  };
+
+  bool forwarding() const { return forward_ > 0; }
+  // The slot a value at this point fills (reset to `type`), if any.
+  Slot* slot(const char* type) {
+    if (skip_) return nullptr;
+    if (depth_ == 1) {
+      if (top_key_quadcheck_) quadcheck_type_ = type;
+      return nullptr;
+    }
+    if (depth_ != 2 || !key_) return nullptr;
+    *key_ = Slot{};
+    key_->type = type;
+    return key_;
+  }
+  void value(const char* type) { slot(type); }
+  bool scalar(const char* type) {
+    slot(type);
+    return true;
+  }
+
+  int depth_ = 0;         // 1: in the top object, 2: in a "quadcheck" object
+  std::size_t skip_ = 0;  // nesting depth inside a value that is skipped
+  std::size_t forward_ = 0;  // nesting depth inside "params", fed to dom_
+  bool top_object_ = false;
+  bool top_key_quadcheck_ = false;
+  bool other_top_key_ = false;
+  const char* quadcheck_type_ = nullptr;  // of the last "quadcheck" value
+  Slot* key_ = nullptr;                   // the slot of the current key in the object
+  Slot kind_, generator_, tool_version_, date_, seed_, params_;
+  json params_dom_;
+  std::optional<nlohmann::detail::json_sax_dom_parser<json>> dom_;
+  std::string what_;
+};
+
 }  // namespace
 
 std::string json_quoted(std::string_view s) {
@@ -683,33 +826,14 @@ bool looks_like_header(std::string_view text) {
 }
 
 std::optional<LineError> parse_header(std::string_view text, Provenance& out) {
-  json j;
-  if (auto e = dom_parse(text, j)) return e;
-  const std::string bad = "bad provenance header: ";
-  if (!j.is_object() || j.size() != 1 || !j.contains("quadcheck") || !j["quadcheck"].is_object())
-    return semantic(bad + "must be {\"quadcheck\": {...}} alone");
-  const json& h = j["quadcheck"];
-  out = Provenance{};
-  const auto kind = h.find("kind");
-  if (kind == h.end() || !kind->is_string()) return semantic(bad + "\"kind\" must be a string");
-  out.kind = kind->get<std::string>();
-  for (auto [key, dst] : {std::pair{"generator", &out.generator}, std::pair{"tool_version", &out.tool_version},
-                          std::pair{"date", &out.date}}) {
-    const auto it = h.find(key);
-    if (it == h.end()) continue;
-    if (!it->is_string()) return semantic(bad + "\"" + key + "\" must be a string");
-    *dst = it->get<std::string>();
+  HeaderSax sax;
+  try {
+    if (!json::sax_parse(text.begin(), text.end(), &sax, json::input_format_t::json, true))
+      return syntax_error(sax.what());
+  } catch (const json::exception& e) {
+    return syntax_error(e.what());
   }
-  if (const auto it = h.find("seed"); it != h.end()) {
-    if (!it->is_number_unsigned()) return semantic(bad + "\"seed\" must be an unsigned integer");
-    out.seed = it->get<std::uint64_t>();
-  }
-  out.params = "{}";
-  if (const auto it = h.find("params"); it != h.end()) {
-    if (!it->is_object()) return semantic(bad + "\"params\" must be an object");
-    out.params = it->dump();
-  }
-  return std::nullopt;
+  return sax.finish(out);
 }
 
 }  // namespace quadcheck::vectors::detail

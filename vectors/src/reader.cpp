@@ -33,16 +33,28 @@ LineReader::LineReader(std::string path, std::string kind)
   }
   const auto size = std::filesystem::file_size(path_, ec);
   file_size_ = ec ? 0 : static_cast<std::uint64_t>(size);
-  read_header();
+  or_throw(read_header());
 }
 
-LineReader::LineReader(InputBuffer buffer, std::string kind)
+LineReader::LineReader(InputBuffer buffer, std::string kind) : LineReader(std::move(buffer), std::move(kind), NoThrow{}) {
+  or_throw(!error_);
+}
+
+LineReader::LineReader(InputBuffer buffer, std::string kind, NoThrow)
     : path_(std::move(buffer.name)), kind_(std::move(kind)), in_memory_(true), mem_(buffer.data) {
   file_size_ = mem_.size();
   read_header();
 }
 
-void LineReader::fail(const std::string& message) const { throw InputError(path_, line_no_, message); }
+bool LineReader::fail(const std::string& message) {
+  if (!error_) error_.emplace(path_, line_no_, message);
+  return false;
+}
+
+bool LineReader::or_throw(bool ok) const {
+  if (!ok && error_) throw *error_;
+  return ok;
+}
 
 bool LineReader::read_raw_line() {
   if (in_memory_) {
@@ -57,7 +69,7 @@ bool LineReader::read_raw_line() {
   } else if (!std::getline(in_, buf_)) {
     if (in_.bad()) {
       line_no_ = raw_line_ + 1;
-      fail("read error");
+      return fail("read error");
     }
     return false;
   } else {
@@ -69,29 +81,31 @@ bool LineReader::read_raw_line() {
   return true;
 }
 
-void LineReader::read_header() {
-  if (!read_raw_line()) return;
+bool LineReader::read_header() {
+  if (!read_raw_line()) return !error_;
   if (!detail::looks_like_header(buf_)) {
     pending_ = true;
-    return;
+    return true;
   }
   line_no_ = raw_line_;
   Provenance p;
   if (auto e = detail::parse_header(buf_, p)) {
-    if (e->syntax && unterminated_) fail("truncated last line (no newline at end of file): " + e->message);
-    fail(e->message);
+    if (e->syntax && unterminated_) return fail("truncated last line (no newline at end of file): " + e->message);
+    return fail(e->message);
   }
   if (p.kind != kind_)
-    fail("this is a file of " + detail::json_quoted(p.kind) + ", expected \"" + kind_ + "\"");
+    return fail("this is a file of " + detail::json_quoted(p.kind) + ", expected \"" + kind_ + "\"");
   provenance_ = std::move(p);
+  return true;
 }
 
 bool LineReader::next_line(std::string_view& text) {
+  if (error_) return false;
   for (;;) {
     if (pending_) {
       pending_ = false;
     } else if (!read_raw_line()) {
-      if (count_ == 0) {
+      if (!error_ && count_ == 0) {
         line_no_ = raw_line_ == 0 ? 1 : raw_line_;
         fail(raw_line_ == 0 ? "no " + kind_ + " in file (it is empty)" : "no " + kind_ + " in file");
       }
@@ -104,11 +118,12 @@ bool LineReader::next_line(std::string_view& text) {
   }
 }
 
-void LineReader::check_id(const std::string& id) {
+bool LineReader::check_id(const std::string& id) {
   const auto [it, inserted] = ids_.try_emplace(id, line_no_);
   if (!inserted)
-    fail("duplicate id " + detail::json_quoted(id) + " (first on line " + std::to_string(it->second) + ")");
+    return fail("duplicate id " + detail::json_quoted(id) + " (first on line " + std::to_string(it->second) + ")");
   ++count_;
+  return true;
 }
 
 template <typename Record, typename Parse>
@@ -117,15 +132,16 @@ bool LineReader::next_record(Record& rec, Parse parse) {
   if (!next_line(text)) return false;
   if (auto e = parse(text, rec)) {
     if (e->syntax && last_line_unterminated())
-      fail("truncated last line (no newline at end of file): " + e->message);
-    fail(e->message);
+      return fail("truncated last line (no newline at end of file): " + e->message);
+    return fail(e->message);
   }
-  check_id(rec.id);
-  return true;
+  return check_id(rec.id);
 }
 
-bool VectorReader::next(Vector& v) { return next_record(v, detail::parse_vector); }
+bool VectorReader::try_next(Vector& v) { return next_record(v, detail::parse_vector); }
+bool VectorReader::next(Vector& v) { return or_throw(try_next(v)); }
 
-bool ResultReader::next(Result& r) { return next_record(r, detail::parse_result); }
+bool ResultReader::try_next(Result& r) { return next_record(r, detail::parse_result); }
+bool ResultReader::next(Result& r) { return or_throw(try_next(r)); }
 
 }  // namespace quadcheck::vectors

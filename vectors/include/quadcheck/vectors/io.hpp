@@ -11,6 +11,9 @@
 //    duplicate check). They read a file, or the bytes of a whole file held in
 //    memory (InputBuffer): one line loop and one parser for both.
 //  - Every problem with an input file is an InputError "FILE:LINE: what".
+//    The readers throw it; read from memory with NoThrow, they keep it
+//    instead (error()), for callers that meet bad input in every call (the
+//    fuzz target): one implementation, the same errors.
 //  - Writers go through AtomicWriter: the output appears complete or not at all.
 #pragma once
 
@@ -155,6 +158,9 @@ struct InputBuffer {
   std::string name = "<memory>";
 };
 
+// Asks a reader from memory to keep its InputError instead of throwing it.
+struct NoThrow {};
+
 // Common part of the readers: the line loop, the header, blank lines, the
 // last-line rule, duplicate ids.
 class LineReader {
@@ -163,6 +169,9 @@ class LineReader {
   LineReader(std::string path, std::string kind);
   // Reads buffer.data as the file named buffer.name (path() is that name).
   LineReader(InputBuffer buffer, std::string kind);
+  // The same, keeping the first InputError (the header's, or later
+  // try_next()'s) in error() instead of throwing it.
+  LineReader(InputBuffer buffer, std::string kind, NoThrow);
   LineReader(const LineReader&) = delete;
   LineReader& operator=(const LineReader&) = delete;
 
@@ -177,23 +186,31 @@ class LineReader {
   std::uint64_t file_size() const { return file_size_; }
   // Capacity of the one line buffer the reader holds (for the streaming test).
   std::size_t line_buffer_capacity() const { return buf_.capacity(); }
+  // The error that stopped the reader (exactly what the throwing calls
+  // throw), or none. Once set, no more records are returned.
+  const std::optional<InputError>& error() const { return error_; }
 
  protected:
-  // The next non-blank record line, or false at the end of the file. At the end
-  // of a file without records, throws "FILE:LINE: no KIND in file".
+  // Each of these returns false on an error, kept in error().
+  // The next non-blank record line, or false at the end of the file (or an
+  // error). At the end of a file without records: "FILE:LINE: no KIND in file".
   bool next_line(std::string_view& text);
-  // Registers `id` of the record on line(); throws on a duplicate.
-  void check_id(const std::string& id);
+  // Registers `id` of the record on line(); an error on a duplicate.
+  bool check_id(const std::string& id);
   // True when the last line returned had no newline after it.
   bool last_line_unterminated() const { return unterminated_; }
-  [[noreturn]] void fail(const std::string& message) const;
+  // Keeps InputError(path(), line(), message) in error(); returns false.
+  bool fail(const std::string& message);
   // The record on the next line, parsed by `parse`: the one loop of both
-  // readers (defined and instantiated in reader.cpp).
+  // readers (defined and instantiated in reader.cpp). False at the end or
+  // on an error.
   template <typename Record, typename Parse>
   bool next_record(Record& rec, Parse parse);
+  // The throwing calls' rule: ok, or throw the error kept (if any).
+  bool or_throw(bool ok) const;
 
  private:
-  void read_header();
+  bool read_header();
   bool read_raw_line();
 
   std::string path_;
@@ -212,6 +229,7 @@ class LineReader {
   std::uint64_t file_size_ = 0;
   std::optional<Provenance> provenance_;
   std::unordered_map<std::string, std::size_t> ids_;
+  std::optional<InputError> error_;
 };
 
 // Streams the vectors of a file. Opening reads the header (if any) and
@@ -220,8 +238,11 @@ class VectorReader : public LineReader {
  public:
   explicit VectorReader(std::string path) : LineReader(std::move(path), "vectors") {}
   explicit VectorReader(InputBuffer buffer) : LineReader(std::move(buffer), "vectors") {}
+  VectorReader(InputBuffer buffer, NoThrow t) : LineReader(std::move(buffer), "vectors", t) {}
   // Reads the next vector into v; false at the end. Throws InputError.
   bool next(Vector& v);
+  // The same without throwing: false at the end or on an error (error()).
+  bool try_next(Vector& v);
 };
 
 // Streams the results of a file; only the `words` of the decoded form are
@@ -230,7 +251,9 @@ class ResultReader : public LineReader {
  public:
   explicit ResultReader(std::string path) : LineReader(std::move(path), "results") {}
   explicit ResultReader(InputBuffer buffer) : LineReader(std::move(buffer), "results") {}
+  ResultReader(InputBuffer buffer, NoThrow t) : LineReader(std::move(buffer), "results", t) {}
   bool next(Result& r);
+  bool try_next(Result& r);
 };
 
 // ---- Writer ----------------------------------------------------------------
