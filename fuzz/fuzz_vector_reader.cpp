@@ -24,6 +24,7 @@
 //    memory and require the same records and error.)
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <exception>
 #include <optional>
 #include <string>
@@ -43,10 +44,18 @@ constexpr const char* kTarget = "fuzz_vector_reader";
 constexpr std::size_t kMaxRecords = 4096;
 constexpr const char* kName = "fuzz-input.jsonl";
 
+// The file's line count (newlines + 1). With memchr, not a loop over the
+// bytes: every comparison the target's own code makes is traced by
+// -fsanitize=fuzzer, and a per-byte loop was a fifth of the execution time.
 std::size_t line_count(const std::uint8_t* data, std::size_t size) {
-  std::size_t n = 0;
-  for (std::size_t k = 0; k < size; ++k) n += data[k] == '\n';
-  return n + 1;
+  std::size_t n = 1;
+  const char* p = reinterpret_cast<const char*>(data);
+  const char* const end = p + size;
+  while ((p = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p))))) {
+    ++n;
+    ++p;
+  }
+  return n;
 }
 
 void append_line(std::string& out, const qv::Vector& v) { qv::append_vector_line(out, v); }
@@ -110,10 +119,9 @@ std::vector<Record> read_all(std::string_view bytes, std::size_t lines, const ch
 }
 
 template <typename Reader, typename Record>
-void round_trip(const std::uint8_t* data, std::size_t size, const char* kind) {
-  const std::string_view bytes(reinterpret_cast<const char*>(data), size);
+void round_trip(std::string_view bytes, std::size_t lines, const char* kind) {
   std::optional<qv::Provenance> prov;
-  const std::vector<Record> got = read_all<Reader, Record>(bytes, line_count(data, size), kind, prov);
+  const std::vector<Record> got = read_all<Reader, Record>(bytes, lines, kind, prov);
   if (got.empty()) return;
 
   // The header of a file read without one: made once per kind.
@@ -155,7 +163,9 @@ void round_trip(const std::uint8_t* data, std::size_t size, const char* kind) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  round_trip<qv::VectorReader, qv::Vector>(data, size, "vectors");
-  round_trip<qv::ResultReader, qv::Result>(data, size, "results");
+  const std::string_view bytes(reinterpret_cast<const char*>(data), size);
+  const std::size_t lines = line_count(data, size);
+  round_trip<qv::VectorReader, qv::Vector>(bytes, lines, "vectors");
+  round_trip<qv::ResultReader, qv::Result>(bytes, lines, "results");
   return 0;
 }
