@@ -17,10 +17,12 @@ quadcheck_add_fuzzer(batch_diff fuzz_batch_diff.cpp LIBS quadcheck::core_batch q
 quadcheck_add_fuzzer(nightly_selftest fuzz_nightly_selftest.cpp)
 
 # The nightly job on a tiny budget, with a kill -9 and a rerun (needs the
-# libFuzzer build: ctest --preset fuzz -L nightly-fuzz).
+# libFuzzer build and the fuzz-fast one: ctest --preset fuzz -L nightly-fuzz).
 if(QUADCHECK_LIBFUZZER)
+  set(QUADCHECK_FUZZ_FAST_DIR ${PROJECT_SOURCE_DIR}/build/fuzz-fast CACHE PATH
+      "the fuzz-fast build (no ASan) that the nightly job's test fuzzes on")
   add_test(NAME fuzz_nightly_script
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/nightly_test.sh ${PROJECT_BINARY_DIR})
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/nightly_test.sh ${PROJECT_BINARY_DIR} ${QUADCHECK_FUZZ_FAST_DIR})
   set_tests_properties(fuzz_nightly_script PROPERTIES LABELS "fuzz;nightly;nightly-fuzz" TIMEOUT 900)
 endif()
 # The OSS-Fuzz / ClusterFuzzLite build script run with OSS-Fuzz's variables

@@ -7,13 +7,19 @@
 //  * the input is not "Q" and one more byte or longer (check "planted check A");
 //  * the input is not "Z" and one more byte or longer (check "planted check B at <n>",
 //    where <n> varies from input to input, so the triage's deduplication
-//    has to ignore it).
+//    has to ignore it);
+//  * planted C, seen only under ASan: an input "M" and one more byte or
+//    longer reads one byte past a heap copy of itself (a heap-buffer-overflow
+//    that a build without ASan runs through silently; the nightly job's ASan
+//    replay of a fast build's corpus must find it).
 // With QUADCHECK_FUZZ_REPORT=1 every input prints a class, as the oracle
 // target does: "planted_<first byte % 3>".
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <memory>
 #include <string>
 
 #include "fuzz_check.hpp"
@@ -30,5 +36,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size >= 2 && data[0] == 'Q') quadcheck::fuzz::fail("fuzz_nightly_selftest", "planted check A");
   if (size >= 2 && data[0] == 'Z')
     quadcheck::fuzz::fail("fuzz_nightly_selftest", "planted check B at " + std::to_string(size));
+  if (size >= 2 && data[0] == 'M') {
+    const std::unique_ptr<std::uint8_t[]> copy(new std::uint8_t[size]);
+    std::memcpy(copy.get(), data, size);
+    const std::uint8_t* past = copy.get() + size;
+    sink = sink + *past;  // one byte past the end: planted C
+  }
   return 0;
 }

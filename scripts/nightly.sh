@@ -6,6 +6,10 @@
 # that corpus (-merge=1: only inputs with new features are added, nothing is
 # ever deleted), every finding is minimised, deduplicated and written as a
 # regression input with a note, and a summary (JSON and Markdown) is written.
+# The parser targets fuzz on the fast build (fuzz-fast: UBSan, no ASan);
+# then every input the night added to their corpus is replayed under the
+# ASan build (-runs=1 per input), so no memory error goes unseen, and their
+# findings (the fast build's and the replay's) are triaged under ASan.
 #
 #   QUADCHECK_NIGHTLY_DIR=/srv/quadcheck-fuzz bash scripts/nightly.sh            # every target
 #   QUADCHECK_NIGHTLY_DIR=/srv/quadcheck-fuzz bash scripts/nightly.sh oracle_judge
@@ -34,8 +38,14 @@
 #                              (malloc_context_size=0:max_malloc_fill_size=0,
 #                              1.7x the executions of the parser); triage
 #                              reruns every finding with ASAN_OPTIONS as set
-#   QUADCHECK_NIGHTLY_BUILD    the libFuzzer build directory, default build/fuzz;
+#   QUADCHECK_NIGHTLY_BUILD    the libFuzzer build directory (ASan + UBSan, the
+#                              `fuzz` preset), default build/fuzz;
 #                              QUADCHECK_NIGHTLY_NO_BUILD=1 uses it as it is
+#   QUADCHECK_NIGHTLY_FAST_BUILD  the fast libFuzzer build (the `fuzz-fast`
+#                              preset), default build/fuzz-fast (built too)
+#   QUADCHECK_NIGHTLY_FAST_TARGETS  the targets fuzzed on the fast build, then
+#                              replayed and triaged under ASan, default
+#                              "vector_reader profile_spec"
 #   QUADCHECK_NIGHTLY_REGRESSIONS  where findings go, default fuzz/regressions
 #   QUADCHECK_NIGHTLY_TARGETS  the default target list (else every target below)
 #
@@ -71,10 +81,13 @@ parser_procs=${QUADCHECK_NIGHTLY_PARSER_PROCS:-$(nproc)}
 case "$fork" in ''|*[!0-9]*) die "QUADCHECK_NIGHTLY_FORK must be a number >= 0, got '$fork'" ;; esac
 case "$parser_procs" in ''|*[!0-9]*|0) die "QUADCHECK_NIGHTLY_PARSER_PROCS must be a number >= 1, got '$parser_procs'" ;; esac
 build=${QUADCHECK_NIGHTLY_BUILD:-build/fuzz}
+fast_build=${QUADCHECK_NIGHTLY_FAST_BUILD:-build/fuzz-fast}
+fast_targets=" ${QUADCHECK_NIGHTLY_FAST_TARGETS-vector_reader profile_spec} "
 regressions=${QUADCHECK_NIGHTLY_REGRESSIONS:-fuzz/regressions}
 all_targets=(${QUADCHECK_NIGHTLY_TARGETS:-vector_reader kernel_diff oracle_judge profile_spec})
 if [ "$#" -gt 0 ]; then targets=("$@"); else targets=("${all_targets[@]}"); fi
 case "$build" in /*) ;; *) build="$repo/$build" ;; esac
+case "$fast_build" in /*) ;; *) fast_build="$repo/$fast_build" ;; esac
 case "$regressions" in /*) ;; *) regressions="$repo/$regressions" ;; esac
 
 if [ "${QUADCHECK_NIGHTLY_NO_BUILD:-0}" != 1 ]; then
@@ -82,6 +95,11 @@ if [ "${QUADCHECK_NIGHTLY_NO_BUILD:-0}" != 1 ]; then
   echo "== nightly: configure and build the fuzz preset ($build) =="
   cmake --preset fuzz -B "$build" >/dev/null || exit 2
   cmake --build "$build" --target quadcheck_fuzzers -j "${QUADCHECK_FUZZ_JOBS:-1}" || exit 2
+  if [ "$fast_targets" != "  " ]; then
+    echo "== nightly: configure and build the fuzz-fast preset ($fast_build) =="
+    cmake --preset fuzz-fast -B "$fast_build" >/dev/null || exit 2
+    cmake --build "$fast_build" --target quadcheck_fuzzers -j "${QUADCHECK_FUZZ_JOBS:-1}" || exit 2
+  fi
 fi
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1:quarantine_size_mb=64}
@@ -228,11 +246,75 @@ classes() {
 }
 
 is_parser() { [ "$1" = vector_reader ] || [ "$1" = profile_spec ]; }
+is_fast() { [[ "$fast_targets" == *" $1 "* ]]; }
+
+# asan_replay T EXE NAMES-FILE: runs each corpus file of T named (one a line)
+# once under the ASan build EXE. An input that fails (crash, timeout, OOM,
+# leak) is copied to artifacts/T/<kind>-asan-<name>, for triage, and the
+# replay goes on with the next. Prints the number of inputs replayed.
+asan_replay() {
+  local t=$1 exe=$2 names=$3 log="$D/tmp/$1.replay.log" n f
+  local -a files=()
+  while read -r n; do
+    [ -n "$n" ] && [ -f "$D/corpus/$t/$n" ] && files+=("$D/corpus/$t/$n")
+  done < <(sort -u "$names")
+  mkdir -p "$D/tmp/replay-artifacts"
+  local i=0 total=${#files[@]}
+  while [ "$i" -lt "$total" ]; do
+    local -a chunk=("${files[@]:i:200}")
+    if "$exe" -runs=1 -timeout=10 -rss_limit_mb=2048 -artifact_prefix="$D/tmp/replay-artifacts/" \
+         "${chunk[@]}" >"$log" 2>&1; then
+      i=$((i + ${#chunk[@]}))
+      continue
+    fi
+    # The input that failed: the last one started and not finished; a run
+    # that failed after its last input (a leak found at exit) is redone one
+    # input at a time.
+    local bad last
+    last=$(grep -E '^(Running|Executed) ' "$log" | tail -n1 || true)
+    case "$last" in
+      "Running: "*) bad=${last#Running: } ;;
+      *) bad= ;;
+    esac
+    if [ -z "$bad" ]; then
+      for f in "${chunk[@]}"; do
+        "$exe" -runs=1 -timeout=10 -rss_limit_mb=2048 -artifact_prefix="$D/tmp/replay-artifacts/" "$f" >"$log" 2>&1 ||
+          { replay_finding "$t" "$f" "$log"; }
+      done
+      i=$((i + ${#chunk[@]}))
+      continue
+    fi
+    replay_finding "$t" "$bad" "$log"
+    local j
+    for j in "${!chunk[@]}"; do [ "${chunk[$j]}" = "$bad" ] && break; done
+    i=$((i + j + 1))
+  done
+  echo "$total"
+}
+
+# replay_finding T INPUT LOG: the input that failed under ASan, as an artifact.
+replay_finding() {
+  local kind=crash dest
+  if grep -q 'ERROR: libFuzzer: timeout' "$3"; then kind=timeout
+  elif grep -q 'ERROR: libFuzzer: out-of-memory' "$3"; then kind=oom
+  elif grep -q 'ERROR: LeakSanitizer' "$3"; then kind=leak
+  fi
+  dest="$D/artifacts/$1/$kind-asan-$(basename "$2")"
+  cp "$2" "$dest.tmp.$$" && mv -f "$dest.tmp.$$" "$dest"
+  echo "   $1: the ASan replay fails on $(basename "$2") ($kind)" >&2
+}
 
 new_findings=0
 for t in "${targets[@]}"; do
-  exe="$build/fuzz/fuzz_$t"
-  [ -x "$exe" ] && [ -d "fuzz/corpus/$t" ] || die "unknown target '$t' (no $exe or fuzz/corpus/$t)"
+  asan_exe="$build/fuzz/fuzz_$t"
+  [ -x "$asan_exe" ] && [ -d "fuzz/corpus/$t" ] || die "unknown target '$t' (no $asan_exe or fuzz/corpus/$t)"
+  # exe fuzzes, merges and replays for classes; asan_exe triages (the same
+  # binary unless T is fuzzed on the fast build).
+  exe=$asan_exe
+  if is_fast "$t"; then
+    exe="$fast_build/fuzz/fuzz_$t"
+    [ -x "$exe" ] || die "no fast build of '$t' ($exe; build the fuzz-fast preset)"
+  fi
   if [ -f "$night/targets/$t.json" ]; then
     echo "== nightly: $t already done this night =="
     continue
@@ -314,7 +396,16 @@ for t in "${targets[@]}"; do
   # The first night replays the whole corpus for classes; later nights the new inputs.
   if [ ! -f "$D/classes/$t.json" ]; then (cd "$D/corpus/$t" && ls) >"$D/tmp/$t.names"; else sort -u "$added" >"$D/tmp/$t.names"; fi
   classes "$t" "$exe" "$D/tmp/$t.names" "$start"
-  findings=$(triage "$t" "$exe" | jq -s '.')
+  replay=null
+  if is_fast "$t"; then
+    # Every input the night added (on a continued night: all of its runs'),
+    # under ASan; its failures join the night's findings.
+    rn=$(asan_replay "$t" "$asan_exe" "$added")
+    replay=$(jq -cn --arg b "$build" --argjson n "$rn" --argjson f "$(ls "$D/artifacts/$t" | grep -c -- '-asan-' || true)" \
+      '{build: ($b | sub(".*/"; "")), inputs: $n, failures: $f}')
+    echo "   $t: $rn input(s) replayed under ASan ($asan_exe)"
+  fi
+  findings=$(triage "$t" "$asan_exe" | jq -s '.')
   n_new=$(echo "$findings" | jq '[.[] | select(.new)] | length')
   new_findings=$((new_findings + n_new))
   # Coverage and features: the highest of the status lines "#N ... cov: C ft: F"
@@ -328,12 +419,14 @@ for t in "${targets[@]}"; do
   jq -n --arg t "$t" --argjson rc "$rc" --argjson secs "$elapsed" --argjson execs "${execs:-0}" \
     --argjson cov "${cov:-0}" --argjson ft "${ft:-0}" --argjson before "$before" --argjson after "$after" \
     --argjson fork "$( [ ${#mode[@]} -gt 0 ] && echo "$fork" || echo 0)" --argjson procs "$procs" --argjson budget "$budget" --argjson findings "$findings" \
+    --arg fuzzed "$(basename "$(dirname "$(dirname "$exe")")")" --argjson replay "$replay" \
     --argjson classes "$(cat "$D/classes/$t.json")" --arg stamp "$stamp" '
     {target: $t, exit_status: $rc, seconds: $secs, executions: $execs,
      execs_per_sec: (if $secs > 0 then ($execs / $secs | floor) else $execs end),
      coverage: $cov, features: $ft, corpus_before: $before, corpus_after: $after, fork: $fork, processes: $procs,
      parser_budget_execs: $budget,
      parser_budget_met: (if $budget == null then null else $execs >= $budget end),
+     fuzzed_build: $fuzzed, asan_replay: $replay,
      new_findings: [$findings[] | select(.new)], duplicate_findings: [$findings[] | select(.new | not)],
      classes: ($classes | to_entries | map(.value + {class: .key, new_tonight: (.value.night == $stamp)}))}' |
     write_atomic "$night/targets/$t.json"
