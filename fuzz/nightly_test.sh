@@ -80,14 +80,14 @@ jq -e --argjson s "$sum" '.targets[] | select(.target == "profile_spec") | .exec
   fail "profile_spec: executions are not the sum of the processes' ($sum)"
 jq -e '[.targets[] | select(.target == "nightly_selftest") | .new_findings[].check | sub(" fuzz_nightly_selftest.*"; "")] | sort ==
        ["AddressSanitizer: heap-buffer-overflow", "planted check A", "planted check B at N"]' "$S" >/dev/null ||
-  fail "the three planted checks are not exactly the new findings: $(jq -c '.targets[1].new_findings' "$S")"
+  fail "the three planted checks are not exactly the new findings: $(jq -c '.targets[] | select(.target == "nightly_selftest") | .new_findings' "$S")"
 # Planted C was found by the ASan replay (the fast build runs through it).
 jq -e '.targets[] | select(.target == "nightly_selftest") | .fuzzed_build == "'"$(basename "$fast")"'" and
        .asan_replay.inputs > 0 and .asan_replay.failures >= 1 and
        ([.new_findings[] | select(.check | startswith("AddressSanitizer")) | .artifact | startswith("crash-asan-")] == [true])' \
-  "$S" >/dev/null || fail "planted C was not found by the ASan replay: $(jq -c '.targets[1] | {fuzzed_build, asan_replay, new_findings}' "$S")"
+  "$S" >/dev/null || fail "planted C was not found by the ASan replay: $(jq -c '.targets[] | select(.target == "nightly_selftest") | {fuzzed_build, asan_replay, new_findings}' "$S")"
 jq -e '.targets[] | select(.target == "profile_spec") | .asan_replay.inputs == .corpus_after' "$S" >/dev/null ||
-  fail "the ASan replay did not run every input added to profile_spec's corpus: $(jq -c '.targets[0] | {asan_replay, corpus_after}' "$S")"
+  fail "the ASan replay did not run every input added to profile_spec's corpus: $(jq -c '.targets[] | select(.target == "profile_spec") | {asan_replay, corpus_after}' "$S")"
 jq -e '.targets[] | select(.target == "nightly_selftest") | (.classes | length) >= 2 and
        all(.classes[]; .night != null and .utc != null and .seconds_into_run >= 0)' "$S" >/dev/null ||
   fail "classes not recorded: $(jq -c '.targets[1].classes' "$S")"
