@@ -65,6 +65,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 repo=$(pwd)
+source fuzz/options.sh
 
 die() { echo "nightly: $*" >&2; exit 2; }
 [ -n "${QUADCHECK_NIGHTLY_DIR:-}" ] || die "QUADCHECK_NIGHTLY_DIR is not set (name the directory that keeps the corpus)"
@@ -327,6 +328,10 @@ for t in "${targets[@]}"; do
   if is_parser "$t"; then secs=$parser_seconds; fi
   dict=()
   [ -f "fuzz/$t.dict" ] && dict=(-dict="fuzz/$t.dict")
+  # fuzz/<t>.options (fuzz/options.sh), for the fuzzing runs.
+  opts_text=$(fuzz_options "$t") || die "bad options file fuzz/$t.options"
+  opts=()
+  if [ -n "$opts_text" ]; then mapfile -t opts <<<"$opts_text"; fi
   mode=()
   procs=1
   if is_parser "$t"; then
@@ -355,7 +360,7 @@ for t in "${targets[@]}"; do
     pids=()
     for w in $(seq 1 "$procs"); do
       ASAN_OPTIONS=$fuzz_asan "$exe" "${mode[@]}" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 \
-        -print_final_stats=1 -artifact_prefix="$D/artifacts/$t/" "${dict[@]}" \
+        -print_final_stats=1 -artifact_prefix="$D/artifacts/$t/" "${dict[@]}" "${opts[@]}" \
         "$D/work/$t" "$D/corpus/$t" "fuzz/corpus/$t" >"$log.round.$w" 2>&1 &
       pids+=($!)
     done
