@@ -187,7 +187,8 @@ class LineReader {
   // Capacity of the one line buffer the reader holds (for the streaming test).
   std::size_t line_buffer_capacity() const { return buf_.capacity(); }
   // The error that stopped the reader (exactly what the throwing calls
-  // throw), or none. Once set, no more records are returned.
+  // throw), or none. Once set, no more records are returned (next()
+  // throws it again).
   const std::optional<InputError>& error() const { return error_; }
 
  protected:
