@@ -379,6 +379,34 @@ std::optional<core::Status> status_from_name(std::string_view s) {
 }
 
 
+// A SAX handler's parse error, kept (not thrown) for syntax_error().
+class KeepsParseError : public SaxTypes {
+ public:
+  template <typename Exception>
+  bool parse_error(std::size_t, const std::string&, const Exception& ex) {
+    what_ = ex.what();
+    return false;
+  }
+  const std::string& what() const { return what_; }
+
+ private:
+  std::string what_;
+};
+
+// Parses `text` with a Sax that never stops the parse itself: malformed JSON
+// anywhere is the error; else Sax::finish(out) gives the line's checks.
+template <typename Sax, typename Out>
+std::optional<LineError> parse_with(std::string_view text, Out& out) {
+  Sax sax;
+  try {
+    if (!json::sax_parse(text.begin(), text.end(), &sax, json::input_format_t::json, true))
+      return syntax_error(sax.what());
+  } catch (const json::exception& e) {
+    return syntax_error(e.what());
+  }
+  return sax.finish(out);
+}
+
 // ---- The result SAX handler ---------------------------------------------------
 //
 // Result lines without a DOM: the handler keeps, for each key a result line
@@ -441,7 +469,7 @@ struct WordsSlot {
   }
 };
 
-class ResultSax : public SaxTypes {
+class ResultSax : public KeepsParseError {
  public:
 
   bool null() { return scalar(kTypeNull, nullptr); }
@@ -513,13 +541,6 @@ class ResultSax : public SaxTypes {
     }
     return true;
   }
-  template <typename Exception>
-  bool parse_error(std::size_t, const std::string&, const Exception& ex) {
-    what_ = ex.what();
-    return false;
-  }
-  const std::string& what() const { return what_; }
-
   // After a successful parse: the checks of a result line, in order.
   std::optional<LineError> finish(Result& out) {
     if (!object_) return semantic("a result line must be a JSON object");
@@ -611,7 +632,6 @@ class ResultSax : public SaxTypes {
   bool geometric_ = false;
   const char* geometric_type_ = nullptr;
   WordsSlot geo_words_;
-  std::string what_;
 };
 
 // ---- The header SAX handler ---------------------------------------------------
@@ -623,7 +643,7 @@ class ResultSax : public SaxTypes {
 // finish() then checks the DOM version's conditions in its order with its
 // messages. The value of "params", when an object, is built as a DOM (by
 // nlohmann's own builder, fed the same events) for its dump().
-class HeaderSax : public SaxTypes {
+class HeaderSax : public KeepsParseError {
  public:
   bool null() { return forwarding() ? dom_->null() : scalar(kTypeNull); }
   bool boolean(bool b) { return forwarding() ? dom_->boolean(b) : scalar(kTypeBoolean); }
@@ -707,13 +727,6 @@ class HeaderSax : public SaxTypes {
     }
     return true;
   }
-  template <typename Exception>
-  bool parse_error(std::size_t, const std::string&, const Exception& ex) {
-    what_ = ex.what();
-    return false;
-  }
-  const std::string& what() const { return what_; }
-
   // After a successful parse: the checks of a header, in order.
   std::optional<LineError> finish(Provenance& out) {
     const std::string bad = "bad provenance header: ";
@@ -781,7 +794,6 @@ class HeaderSax : public SaxTypes {
   Slot kind_, generator_, tool_version_, date_, seed_, params_;
   json params_dom_;
   std::optional<nlohmann::detail::json_sax_dom_parser<json>> dom_;
-  std::string what_;
 };
 
 }  // namespace
@@ -803,16 +815,7 @@ std::optional<LineError> parse_vector(std::string_view text, Vector& out) {
   return std::nullopt;
 }
 
-std::optional<LineError> parse_result(std::string_view text, Result& out) {
-  ResultSax sax;
-  try {
-    if (!json::sax_parse(text.begin(), text.end(), &sax, json::input_format_t::json, true))
-      return syntax_error(sax.what());
-  } catch (const json::exception& e) {
-    return syntax_error(e.what());
-  }
-  return sax.finish(out);
-}
+std::optional<LineError> parse_result(std::string_view text, Result& out) { return parse_with<ResultSax>(text, out); }
 
 bool looks_like_header(std::string_view text) {
   auto skip = [&](std::size_t p) {
@@ -826,14 +829,7 @@ bool looks_like_header(std::string_view text) {
 }
 
 std::optional<LineError> parse_header(std::string_view text, Provenance& out) {
-  HeaderSax sax;
-  try {
-    if (!json::sax_parse(text.begin(), text.end(), &sax, json::input_format_t::json, true))
-      return syntax_error(sax.what());
-  } catch (const json::exception& e) {
-    return syntax_error(e.what());
-  }
-  return sax.finish(out);
+  return parse_with<HeaderSax>(text, out);
 }
 
 }  // namespace quadcheck::vectors::detail
