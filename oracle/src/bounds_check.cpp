@@ -9,6 +9,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -280,13 +281,13 @@ bool check_hit_tier(const vectors::Vector& v, const core::Trace& tr, const core:
   return true;
 }
 
-// Stage 1 first, then the binary128 tier (whose narrower root enclosure
-// decides most of what stage 1's leaves open on grazing rays).
+// Stage 1 first, then the second tier (fast.hpp second_tier, whose narrower
+// root enclosure decides most of what stage 1's leaves open on grazing rays).
 bool check_hit_fast(const vectors::Vector& v, const core::Trace& tr, const core::Profile& prof,
                     const VectorBounds& b, const Reference& ra, HitCheck* out) {
   const float* q = v.quads[static_cast<std::size_t>(tr.index)].data();
   if (check_hit_tier(v, tr, prof, b, ra, coeff_enclosure(fast_coeffs(q, v.ray)), out)) return true;
-  if (!check_hit_tier(v, tr, prof, b, ra, tight_coeffs(q, v.ray), out)) return false;
+  if (!check_hit_tier(v, tr, prof, b, ra, second_tier(q, v.ray), out)) return false;
   cells().hits_tight.fetch_add(1, std::memory_order_relaxed);
   return true;
 }
@@ -327,8 +328,55 @@ int defined_fields(Branch br, int sa, int sd) {
 
 // The fields in `todo` that one tier's enclosures decide (certified_field);
 // returns their mask.
+// The sign of a sum of doubles, exactly (an expansion; no overflow: the
+// callers' values are below 2^800).
+int sign_of_sum(std::initializer_list<double> xs) {
+  ExpansionD e;
+  for (const double x : xs) e.add(x);
+  return e.sign();
+}
+
+// certified_field for stage 1's own form of A, B, C and disc: the exact
+// value x within e of the double m, the reals [m - e, m + e] (bound()'s
+// kEnclosure form, bounds.cpp dist_around: its bound is |kf - m| + e
+// rounded up, so the outward-rounded interval of coeff_enclosure, an ulp of
+// m wider, could never show it holds). kf - m = s + err exactly (TwoSum);
+// |kf - x| lies in [|s + err| - e, |s + err| + e]; "within" and "kf outside"
+// are signs of sums of these doubles, taken exactly. False: undecided.
+bool certified_field_around(float kf, double bound, double m, double e, FieldCheck* out) {
+  if (!std::isfinite(m) || !std::isfinite(e) || !(bound >= 0)) return false;
+  FieldCheck fc;
+  fc.defined = true;
+  fc.bound = bound;
+  fc.exact = m;
+  if (!std::isfinite(kf)) {
+    fc.observed = kInf;
+    fc.within = bound == kInf;
+    *out = fc;
+    return true;
+  }
+  const double k = kf, s = k - m, bb = s - k, err = (k - (s - bb)) - (m + bb);
+  if (e == 0 && s == 0) {  // x = m = kf (s == 0 only when k == m: err is 0)
+    fc.observed = 0, fc.within = true;
+    *out = fc;
+    return true;
+  }
+  const double sg = s > 0 ? 1 : -1, as = sg * s, ae = sg * err;  // |kf - m| = as + ae
+  if (sign_of_sum({as, ae, -e}) <= 0) return false;       // kf may be x: only exact arithmetic tells
+  if (!(2 * e <= 0x1p-11 * as)) return false;             // the distance to 2^-10 relative
+  if (bound == kInf || sign_of_sum({bound, -as, -ae, -e}) >= 0) fc.within = true;
+  else if (sign_of_sum({as, ae, -e, -bound}) > 0) fc.within = false;
+  else return false;
+  fc.observed = fc.within ? dmin(as, bound) : as;
+  *out = fc;
+  return true;
+}
+
+// With stage 1's coefficients fc (tier 1), A, B, C and disc are decided in
+// their midpoint-radius form (certified_field_around); the roots, and every
+// field of the other tiers, from intervals.
 int fields_from(const core::QuadTrace& t, const QuadBounds& qb, const CoeffEnclosure& c, int todo,
-                std::array<FieldCheck, kQuadFields>& f) {
+                std::array<FieldCheck, kQuadFields>& f, const FastCoeffs* fc = nullptr) {
   const float kf[kQuadFields] = {t.A, t.B, t.C, t.disc, t.ds, t.t0, t.t1};
   const double bd[kQuadFields] = {qb.A, qb.B, qb.C, qb.disc, qb.ds, qb.t0, qb.t1};
   Iv x[kQuadFields] = {c.A, c.B, c.C, c.D, {}, {}, {}};
@@ -338,6 +386,12 @@ int fields_from(const core::QuadTrace& t, const QuadBounds& qb, const CoeffEnclo
     else todo &= 0b1111;
   }
   int done = 0;
+  if (fc) {
+    const double m[4] = {fc->A, fc->B, fc->C, fc->D}, e[4] = {fc->eA, fc->eB, fc->eC, fc->eD};
+    for (std::size_t k = 0; k < 4; ++k)
+      if ((todo >> k & 1) && certified_field_around(kf[k], bd[k], m[k], e[k], &f[k])) done |= 1 << k;
+    todo &= ~0b1111;
+  }
   for (std::size_t k = 0; k < kQuadFields; ++k)
     if ((todo >> k & 1) && certified_field(kf[k], bd[k], x[k], &f[k])) done |= 1 << k;
   return done;
@@ -359,7 +413,8 @@ bool expansion_field(float kf, double bound, const E& x, FieldCheck* out) {
   fc.bound = bound;
   const Iv xe = x.enclosure();
   fc.exact = 0.5 * xe.lo + 0.5 * xe.hi;
-  E d = x;
+  E d;
+  d.assign(x);
   d.add(-static_cast<T>(kf));
   if (d.m == 0) {
     fc.observed = 0;
@@ -370,10 +425,13 @@ bool expansion_field(float kf, double bound, const E& x, FieldCheck* out) {
   const Iv de = d.enclosure();
   const double dlo = de.lo > 0 ? de.lo : -de.hi, dhi = de.lo > 0 ? de.hi : -de.lo;
   if (!(dlo > 0) || !(dhi - dlo <= 0x1p-10 * dhi)) return false;
-  if (bound == kInf) {
-    fc.within = true;
-  } else {
-    E up = d, down = d;
+  if (bound == kInf || dhi <= bound) {
+    fc.within = true;  // |x - kf| <= dhi
+  } else if (dlo > bound) {
+    fc.within = false;
+  } else {  // the enclosure straddles the bound: exactly
+    E up, down;
+    up.assign(d), down.assign(d);
     up.add(-static_cast<T>(bound));   // x - kf - bound <= 0
     down.add(static_cast<T>(bound));  // x - kf + bound >= 0
     fc.within = up.sign() <= 0 && down.sign() >= 0;
@@ -384,21 +442,57 @@ bool expansion_field(float kf, double bound, const E& x, FieldCheck* out) {
   return true;
 }
 
-// The dyadic fields in need & ~done from expansions of type E (doubles or
-// binary128); `need` first from their exact signs when it is still open.
-// False when A, B, C and disc do not fit E's storage.
+// The fields in need & ~done from expansions of type E (doubles or
+// binary128): the dyadic ones exactly (expansion_field), the roots from the
+// expansions' enclosures; `need` first from their exact signs when it is
+// still open. False when A, B, C and disc do not fit E's storage.
 template <typename E>
 bool fields_from_expansions(const float* q, const core::Ray& ray, const core::QuadTrace& t, const QuadBounds& qb,
                             int& need, int& done, std::array<FieldCheck, kQuadFields>& f) {
   E ea, eb, ec, ed;
-  if (!coeff_expansions(q, ray, ea, eb, ec, ed)) return false;
+  // disc and the roots need all four; A, B or C alone only their own.
+  if (need < 0 || (need & ~done & 0b1111000)) {
+    if (!coeff_expansions(q, ray, ea, eb, ec, ed)) return false;
+  } else {
+    const TermsOf<E> terms(q, ray);
+    if (need & ~done & 1) terms.A(ea);
+    if (need & ~done & 2) terms.B(eb);
+    if (need & ~done & 4) terms.C(ec);
+  }
   if (need < 0) need = defined_fields(t.branch, ea.sign(), ed.sign());
   const float kf[4] = {t.A, t.B, t.C, t.disc};
   const double bd[4] = {qb.A, qb.B, qb.C, qb.disc};
   const E* xs[4] = {&ea, &eb, &ec, &ed};
   for (std::size_t k = 0; k < 4; ++k)
     if ((need >> k & 1) && !(done >> k & 1) && expansion_field(kf[k], bd[k], *xs[k], &f[k])) done |= 1 << k;
+  if (need & ~done & 0b1110000) {
+    CoeffEnclosure c;
+    c.sa = ea.sign(), c.sb = eb.sign(), c.sc = ec.sign(), c.sd = ed.sign();
+    c.A = ea.enclosure(), c.B = eb.enclosure(), c.C = ec.enclosure(), c.D = ed.enclosure();
+    c.bpos = c.sb >= 0;
+    c.disc_exact = true;
+    done |= fields_from(t, qb, c, need & ~done & 0b1110000, f);
+  }
   return true;
+}
+
+// Whether quadric y of a vector repeats quadric x: the same coefficient
+// words, so the same exact values along the same ray, and the same kernel
+// floats, branch and bounds (they are functions of those words; compared
+// anyway, by encoding). Then its checks are x's. Fuzz inputs repeat
+// quadrics often (the mutator duplicates them; crossover and short raw
+// inputs do too).
+bool same_quadric(const vectors::Vector& v, const core::Trace& tr, const VectorBounds& b, std::size_t x,
+                  std::size_t y) {
+  if (!core::same_words(v.quads[x], v.quads[y])) return false;
+  const core::QuadTrace &s = tr.quads[x], &t = tr.quads[y];
+  const QuadBounds &p = b.quads[x], &r = b.quads[y];
+  auto same_d = [](double a, double c) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(c); };
+  return s.branch == t.branch && core::bits(s.A) == core::bits(t.A) && core::bits(s.B) == core::bits(t.B) &&
+         core::bits(s.C) == core::bits(t.C) && core::bits(s.disc) == core::bits(t.disc) &&
+         core::bits(s.ds) == core::bits(t.ds) && core::bits(s.t0) == core::bits(t.t0) &&
+         core::bits(s.t1) == core::bits(t.t1) && same_d(p.A, r.A) && same_d(p.B, r.B) && same_d(p.C, r.C) &&
+         same_d(p.disc, r.disc) && same_d(p.ds, r.ds) && same_d(p.t0, r.t0) && same_d(p.t1, r.t1);
 }
 
 }  // namespace
@@ -413,24 +507,30 @@ BoundsCheck check_certified(const vectors::Vector& v, const core::Trace& tr, con
   Stage1Lanes lanes;
   if (n > 0) stage1_lanes(v.quads.front().data(), n, v.ray, &lanes);
   std::uint64_t fast = 0, slow = 0;
+  RepeatTable seen;
   for (std::size_t x = 0; x < n; ++x) {
     const float* q = v.quads[x].data();
     const core::QuadTrace& t = tr.quads[x];
     const QuadBounds& qb = b.quads[x];
     auto& f = bc.quads[x];
-    // Stage 1, then binary128, then binary128 expansions (A .. disc), then GMP.
-    CoeffEnclosure c = coeff_enclosure(fast_coeffs_of(lanes.at(x)));
-    int need = defined_fields(t.branch, c.sa, c.sd);
-    int done = fields_from(t, qb, c, need < 0 ? 0b1111 : need, f);
-    if (need < 0 || done != need) {
-      c = tight_coeffs(q, v.ray);
-      const int n2 = defined_fields(t.branch, c.sa, c.sd);
-      if (need < 0) need = n2;
-      if (need >= 0) done |= fields_from(t, qb, c, need & ~done, f);
+    const std::int32_t first = seen.find_or_add(v, x);
+    if (first >= 0 && same_quadric(v, tr, b, static_cast<std::size_t>(first), x)) {
+      f = bc.quads[static_cast<std::size_t>(first)];
+      continue;
     }
-    if (need < 0 || (done & 0b1111) != (need & 0b1111))
-      if (!fields_from_expansions<ExpansionD>(q, v.ray, t, qb, need, done, f))
-        fields_from_expansions<Expansion>(q, v.ray, t, qb, need, done, f);
+    // Stage 1, then double expansions where they fit, else binary128 and
+    // binary128 expansions (the order of fast.hpp second_tier), then GMP.
+    const FastCoeffs fc = fast_coeffs_of(lanes.at(x));
+    const CoeffEnclosure c = coeff_enclosure(fc);
+    int need = defined_fields(t.branch, c.sa, c.sd);
+    int done = fields_from(t, qb, c, need < 0 ? 0b1111 : need, f, &fc);
+    const bool open = need < 0 || done != need;
+    if (open && !fields_from_expansions<ExpansionD>(q, v.ray, t, qb, need, done, f)) {
+      const CoeffEnclosure c2 = tight_coeffs(q, v.ray);
+      if (need < 0) need = defined_fields(t.branch, c2.sa, c2.sd);
+      if (need >= 0) done |= fields_from(t, qb, c2, need & ~done, f);
+      if (need < 0 || done != need) fields_from_expansions<Expansion>(q, v.ray, t, qb, need, done, f);
+    }
     if (need >= 0 && done == need) {
       fast += static_cast<std::uint64_t>(std::popcount(static_cast<unsigned>(need)));
       continue;
