@@ -45,7 +45,7 @@
 #                              preset), default build/fuzz-fast (built too)
 #   QUADCHECK_NIGHTLY_FAST_TARGETS  the targets fuzzed on the fast build, then
 #                              replayed and triaged under ASan, default
-#                              "vector_reader profile_spec"
+#                              "vector_reader profile_spec oracle_judge"
 #   QUADCHECK_NIGHTLY_REGRESSIONS  where findings go, default fuzz/regressions
 #   QUADCHECK_NIGHTLY_TARGETS  the default target list (else every target below)
 #
@@ -83,7 +83,7 @@ case "$fork" in ''|*[!0-9]*) die "QUADCHECK_NIGHTLY_FORK must be a number >= 0, 
 case "$parser_procs" in ''|*[!0-9]*|0) die "QUADCHECK_NIGHTLY_PARSER_PROCS must be a number >= 1, got '$parser_procs'" ;; esac
 build=${QUADCHECK_NIGHTLY_BUILD:-build/fuzz}
 fast_build=${QUADCHECK_NIGHTLY_FAST_BUILD:-build/fuzz-fast}
-fast_targets=" ${QUADCHECK_NIGHTLY_FAST_TARGETS-vector_reader profile_spec} "
+fast_targets=" ${QUADCHECK_NIGHTLY_FAST_TARGETS-vector_reader profile_spec oracle_judge} "
 regressions=${QUADCHECK_NIGHTLY_REGRESSIONS:-fuzz/regressions}
 all_targets=(${QUADCHECK_NIGHTLY_TARGETS:-vector_reader kernel_diff oracle_judge profile_spec})
 if [ "$#" -gt 0 ]; then targets=("$@"); else targets=("${all_targets[@]}"); fi
