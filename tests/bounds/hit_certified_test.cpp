@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,19 @@ namespace {
 
 void same_field(const qo::FieldCheck& fast, const qo::FieldCheck& exact, float, const std::string& where) {
   EXPECT_EQ(qo::certified_mismatch(fast, exact), "") << where;
+}
+
+// `count` camera vectors of the `mixed` family, 50 quadrics each.
+std::vector<qv::Vector> camera_scenes(std::int64_t count) {
+  const qv::Family* fam = qv::find_family("mixed");
+  if (!fam) throw std::runtime_error("no gen family 'mixed'");
+  qv::GenOptions opt;
+  opt.rays = "camera";
+  opt.quads_per_vector = 50;
+  opt.count = count;
+  std::vector<qv::Vector> vs;
+  fam->generate(opt, [&](const qv::Vector& v) { vs.push_back(v); });
+  return vs;
 }
 
 void compare(const std::vector<qv::Vector>& vs, double min_fast_share, bool want_tight) {
@@ -80,14 +94,7 @@ TEST(HitCertified, AgreesWithExactOnTheDefaultSet) {
 }
 
 TEST(HitCertified, AgreesWithExactOn50QuadricScenes) {
-  const qv::Family* fam = qv::find_family("mixed");
-  ASSERT_NE(fam, nullptr);
-  qv::GenOptions opt;
-  opt.rays = "camera";
-  opt.quads_per_vector = 50;
-  opt.count = 400;
-  std::vector<qv::Vector> vs;
-  fam->generate(opt, [&](const qv::Vector& v) { vs.push_back(v); });
+  std::vector<qv::Vector> vs = camera_scenes(400);
   compare(vs, 0.95, true);
 }
 
@@ -177,30 +184,16 @@ TEST(CheckCertified, AgreesWithExactOnTheDefaultSet) {
 }
 
 TEST(CheckCertified, AgreesWithExactOn50QuadricScenes) {
-  const qv::Family* fam = qv::find_family("mixed");
-  ASSERT_NE(fam, nullptr);
-  qv::GenOptions opt;
-  opt.rays = "camera";
-  opt.quads_per_vector = 50;
-  opt.count = 100;
-  std::vector<qv::Vector> vs;
-  fam->generate(opt, [&](const qv::Vector& v) { vs.push_back(v); });
+  std::vector<qv::Vector> vs = camera_scenes(100);
   const FieldShares s = compare_checks(vs, qc::Profile{}, "mixed, 50 quadrics");
   EXPECT_GE(fast_share(s), 0.99);
 }
 
 // Repeated quadrics (check_certified copies the checks of the first one):
-// the scenes with quadric k replaced by quadric k % 7 for k >= 7, so every
-// quadric past the seventh repeats one, amid others.
+// the scenes with every second quadric from the eighth on replaced by
+// quadric k % 7, so repeats sit amid other quadrics.
 TEST(CheckCertified, RepeatedQuadricsAgreeWithExact) {
-  const qv::Family* fam = qv::find_family("mixed");
-  ASSERT_NE(fam, nullptr);
-  qv::GenOptions opt;
-  opt.rays = "camera";
-  opt.quads_per_vector = 50;
-  opt.count = 60;
-  std::vector<qv::Vector> vs;
-  fam->generate(opt, [&](const qv::Vector& v) { vs.push_back(v); });
+  std::vector<qv::Vector> vs = camera_scenes(60);
   for (auto& v : vs)
     for (std::size_t k = 7; k < v.quads.size(); k += 2) v.quads[k] = v.quads[k % 7];
   compare_checks(vs, qc::Profile{}, "mixed, 50 quadrics, repeats");
