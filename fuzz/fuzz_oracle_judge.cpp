@@ -19,6 +19,7 @@
 //  * oracle::check_certified: every bound holds (all_within(), decided
 //    exactly); inputs of at most kExactCheckQuads quadrics (all of them at
 //    the default 4) also by the exact oracle::check, and the two agree;
+//    larger inputs likewise on one quadric picked by the input's hash;
 //  * every kFlip* rounding class occurs only where bound() flagged that
 //    decision at risk, on the flipped quadric (kFlipNearest: nearest or cap
 //    at risk; kFlipCap: cap at risk) - the mapping of
@@ -150,8 +151,45 @@ std::string field_failures(const oracle::BoundsCheck& c) {
 
 // Inputs of at most this many quadrics (every input at the default of 4)
 // are checked by both oracle::check_certified and the exact oracle::check,
-// which must agree: a differential test of the certified path.
+// which must agree: a differential test of the certified path. Larger
+// inputs have one quadric, picked by a hash of the input, checked exactly
+// too (exact_one_differs): check_certified's first tier uses the very
+// stage 1 (SIMD lanes) that bound() used, so only an exact check is
+// independent of it, and over a night every lane position is picked.
 constexpr std::size_t kExactCheckQuads = 4;
+
+std::size_t pick_quadric(const std::uint8_t* data, std::size_t size, std::size_t n) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a of the input
+  for (std::size_t k = 0; k < size; ++k) h = (h ^ data[k]) * 0x100000001b3ULL;
+  return static_cast<std::size_t>(h % n);
+}
+
+// The exact check() of quadric x alone (check() on the vector of that one
+// quadric, with its trace fields and bounds: the per-quadric checks use
+// nothing else) against check_certified's fields of x; empty when they agree.
+std::string exact_one_differs(const quadcheck::vectors::Vector& v, const core::Trace& tr, const core::Profile& p,
+                              const oracle::VectorBounds& b, const oracle::BoundsCheck& c, std::size_t x) {
+  quadcheck::vectors::Vector one;
+  one.id = v.id;
+  one.ray = v.ray;
+  one.out_init = v.out_init;
+  one.quads = {v.quads[x]};
+  one.num_quads = 1;
+  core::Trace t1{};
+  t1.quads[0] = tr.quads[x];
+  t1.evaluated = 1;
+  t1.index = -1;
+  oracle::VectorBounds b1;
+  b1.defined = true;
+  b1.quads = {b.quads[x]};
+  const oracle::BoundsCheck e = oracle::check(one, t1, p, b1);
+  if (!e.defined || e.quads.size() != 1) return "the one-quadric check is undefined";
+  for (std::size_t k = 0; k < oracle::kQuadFields; ++k) {
+    const std::string d = oracle::certified_mismatch(c.quads[x][k], e.quads[0][k]);
+    if (!d.empty()) return std::string(oracle::field_name(static_cast<oracle::Field>(k))) + ": " + d;
+  }
+  return {};
+}
 
 }  // namespace
 
@@ -202,6 +240,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (v.num_quads <= static_cast<std::int32_t>(kExactCheckQuads)) {
       const std::string diff = oracle::certified_mismatch(c, oracle::check(v, tr, prof, b));
       if (!diff.empty()) qf::fail(kTarget, "check_certified differs from check: " + diff + context(v, prof));
+    } else {
+      const std::size_t x = pick_quadric(data, size, static_cast<std::size_t>(v.num_quads));
+      const std::string diff = exact_one_differs(v, tr, prof, b, c, x);
+      if (!diff.empty())
+        qf::fail(kTarget, "check_certified differs from check at quadric " + std::to_string(x) + ": " + diff +
+                              context(v, prof));
     }
   } catch (const std::exception& e) {
     qf::fail(kTarget, std::string("oracle::check threw: ") + e.what() + context(v, prof));

@@ -14,6 +14,7 @@ fuzz_options() {
   file="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/$1.options"
   [ -f "$file" ] || return 0
   awk -v file="$file" '
+    { sub(/\r$/, "") }
     /^[ \t]*([#;].*)?$/ { next }
     /^[ \t]*\[[A-Za-z_]+\][ \t]*$/ { gsub(/[ \t\[\]]/, ""); section = $0; next }
     /^[ \t]*[A-Za-z_]+[ \t]*=[ \t]*[^ \t]+[ \t]*$/ {

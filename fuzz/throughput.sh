@@ -14,10 +14,13 @@
 # corpus load). CPU time, not wall time: the machine is shared. libFuzzer is
 # deterministic for a given binary, corpus and seed, so a rerun repeats the
 # same inputs. ASAN_OPTIONS defaults to scripts/fuzz.sh's.
+# The target's fuzz/<target>.options are passed (as scripts/fuzz.sh and
+# scripts/nightly.sh pass them), before LIBFUZZER_FLAGS.
 # QUADCHECK_TP_REPEAT=N (default 1) times the RUNS N times, each from the
 # same warm corpus, and keeps the least CPU time (on a shared machine the
 # other processes only ever slow a run: the same command varied by 2x here).
 # Prints: TARGET RUNS CPU_SECONDS EXECS_PER_CPU_SECOND [(median of N: E)]
+# (for an even N the median is the slower of the middle two).
 # Exit status 2 on a missing binary or corpus, or when the target fails.
 set -euo pipefail
 
@@ -40,6 +43,11 @@ repeat=${QUADCHECK_TP_REPEAT:-1}
 for n in "$runs" "$warm" "$repeat"; do
   case $n in ''|*[!0-9]*) echo "fuzz/throughput.sh: RUNS, WARM and QUADCHECK_TP_REPEAT must be counts, got '$n'" >&2; exit 2 ;; esac
 done
+# The target's own libFuzzer options (fuzz/<target>.options, as the scripts
+# pass them) first; flags after -- come later and so win.
+source "$here/options.sh"
+opts_text=$(fuzz_options "$target") || exit 2
+if [ -n "$opts_text" ]; then mapfile -t opts <<<"$opts_text"; set -- "${opts[@]}" "$@"; fi
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1:quarantine_size_mb=64}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 
@@ -77,4 +85,4 @@ done
 # The least CPU time of the repeats (the other work on the cores only ever adds to it).
 printf '%s\n' "${results[@]}" | sort -n | awk -v t="$target" -v n="$runs" -v r="$repeat" '
   { c[NR] = $1 } END { printf "%s %d %.2f %d", t, n, c[1], n / c[1]
-                       if (r > 1) printf " (median of %d: %d)", r, n / c[int((r + 1) / 2)]; printf "\n" }'
+                       if (r > 1) printf " (median of %d: %d)", r, n / c[int(r / 2) + 1]; printf "\n" }'

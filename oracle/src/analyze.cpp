@@ -141,9 +141,12 @@ bool fast_decide(QuadState& s, const Stage1<double>& s1, const core::Ray& ray, d
     return true;
   }
   if (decide_from(s, coeff_enclosure(fc), eps)) return true;
+  // (When the second tier was the exact double expansions, binary128's
+  // would be the same exact values: nothing more to try before GMP.)
+  const CoeffEnclosure c2 = second_tier(s.q, ray);
   CoeffEnclosure x;
-  if (!decide_from(s, second_tier(s.q, ray), eps) &&
-      (!exact_coeffs_in<Expansion>(s.q, ray, &x) || !decide_from(s, x, eps)))
+  if (!decide_from(s, c2, eps) &&
+      (c2.disc_exact || !exact_coeffs_in<Expansion>(s.q, ray, &x) || !decide_from(s, x, eps)))
     return false;
   s.tight = true;
   return true;

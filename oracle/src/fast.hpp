@@ -445,7 +445,7 @@ inline void add_product3(E& x, typename E::Value a, typename E::Value b, typenam
 }
 
 // The exact A, B and C as expansions of their terms (above): A at most 12
-// components in double (6 in binary128), B 24 (12), C 19 (10).
+// components in double (6 in binary128), B 21 (12), C 16 (10).
 template <typename E>
 struct TermsOf {
   using T = typename E::Value;
@@ -547,7 +547,7 @@ inline CoeffEnclosure second_tier(const float* q, const core::Ray& ray) {
 }
 
 // Whether the float k is exactly a root of the exact A t^2 + B t + C: the
-// sign of A k^2 + B k + C from the expansions of A, B, C (exact_coeffs_q),
+// sign of A k^2 + B k + C from the binary128 expansions of A, B, C,
 // each component times k by Dekker's products, summed as an expansion.
 // Returns 1 (k is a root), 0 (it is not), -1 (does not fit the storage).
 inline int root_is_float(const float* q, const core::Ray& ray, float kf) {

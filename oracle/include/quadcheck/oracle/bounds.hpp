@@ -199,8 +199,9 @@ HitCheck check_hit_certified(const vectors::Vector& v, const core::Trace& trace,
 // observed error within 2^-10 relative of check()'s (exactly 0 where it is
 // 0), `exact` the middle of the enclosure that decided. Each per-quadric
 // field comes from stage 1's enclosure (A .. disc in its midpoint-radius
-// form, bound()'s own), else exact expansions in double, else the binary128
-// tier and binary128 expansions, else GMP as in check()
+// form, bound()'s own), else exact expansions in double, else (where those
+// do not fit their storage) the binary128 tier and binary128 expansions,
+// else GMP as in check()
 // (Counters::fields_fast / fields_exact); a quadric that repeats an earlier
 // one word for word takes its checks; the hit as check_hit_certified.
 // `ref_a` is reference (a) of v under the profile (a Judgement's

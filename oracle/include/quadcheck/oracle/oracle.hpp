@@ -284,7 +284,8 @@ struct Counters {
   std::uint64_t outputs_tight = 0;
   std::uint64_t hits_tight = 0;
   // check_certified's per-quadric fields (bounds.hpp): decided from
-  // enclosures or binary128 expansions, and those left to GMP.
+  // enclosures or exact expansions (double or binary128), and those left to
+  // GMP; a repeated quadric's copied fields are not counted.
   std::uint64_t fields_fast = 0;
   std::uint64_t fields_exact = 0;
 };
