@@ -34,7 +34,6 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
-#include <random>
 #include <vector>
 
 #include "quadcheck/core/float_bits.hpp"
@@ -49,23 +48,24 @@ using vectors::bytes::build_vector;
 using vectors::bytes::pow2;
 using vectors::bytes::special;
 
-// The encoding of `v` in RAW mode after `prefix`; quadrics beyond what fits
-// in max_size are dropped. Returns the size written (0 if not even the ray fits).
+// The encoding of `v` in RAW mode after `prefix`, written to `out` (which
+// may hold `prefix` itself); quadrics beyond what fits in max_size are
+// dropped. Returns the size written (0 if not even the ray fits).
 inline std::size_t encode_raw(const std::uint8_t* prefix, std::size_t prefix_len, const vectors::Vector& v,
                               std::uint8_t* out, std::size_t max_size) {
-  std::vector<std::uint8_t> b(prefix, prefix + prefix_len);
   const bool with_out = std::any_of(v.out_init.begin(), v.out_init.end(), [](float x) { return core::bits(x) != 0; });
   const std::size_t head = prefix_len + 3 + 24 + (with_out ? 32 : 0);
   if (head > max_size) return 0;
   std::size_t n = v.num_quads > 0 ? static_cast<std::size_t>(v.num_quads) : 0;
   n = std::min({n, v.quads.size(), (max_size - head) / 40});
-  b.push_back(0);  // RAW mode
-  b.push_back(v.num_quads < 0 ? static_cast<std::uint8_t>(std::min(0xF7 - v.num_quads, 0xFF))
-                              : static_cast<std::uint8_t>(n));
-  b.push_back(with_out ? 1 : 0);
-  auto word = [&](float x) {
+  std::memmove(out, prefix, prefix_len);
+  std::uint8_t* o = out + prefix_len;
+  *o++ = 0;  // RAW mode
+  *o++ = v.num_quads < 0 ? static_cast<std::uint8_t>(std::min(0xF7 - v.num_quads, 0xFF)) : static_cast<std::uint8_t>(n);
+  *o++ = with_out ? 1 : 0;
+  auto word = [&o](float x) {
     const std::uint32_t u = core::bits(x);
-    for (unsigned k = 0; k < 4; ++k) b.push_back(static_cast<std::uint8_t>(u >> (8 * k)));
+    for (unsigned k = 0; k < 4; ++k) *o++ = static_cast<std::uint8_t>(u >> (8 * k));
   };
   for (float x : v.ray.origin) word(x);
   for (float x : v.ray.direction) word(x);
@@ -73,9 +73,28 @@ inline std::size_t encode_raw(const std::uint8_t* prefix, std::size_t prefix_len
     for (float x : v.out_init) word(x);
   for (std::size_t q = 0; q < n; ++q)
     for (float x : v.quads[q]) word(x);
-  std::memcpy(out, b.data(), b.size());
-  return b.size();
+  return static_cast<std::size_t>(o - out);
 }
+
+// The moves' random numbers: SplitMix64 (Steele, Lea and Flood, "Fast
+// splittable pseudorandom number generators", OOPSLA 2014), seeded with
+// libFuzzer's per-call seed. One mutator is made per mutation, and seeding
+// a std::mt19937 (624 words, then a whole-state twist on the first draw)
+// had cost more than the moves themselves (docs/fuzzing.md, "Throughput per
+// CPU second").
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : s_(seed) {}
+  std::uint64_t operator()() {
+    std::uint64_t z = (s_ += 0x9E37'79B9'7F4A'7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58'476D'1CE4'E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D0'49BB'1331'11EBULL;
+    return z ^ (z >> 31);
+  }
+
+ private:
+  std::uint64_t s_;
+};
 
 // One mutated vector: the moves of the header comment.
 class Mutator {
@@ -117,7 +136,7 @@ class Mutator {
   }
 
   std::size_t pick(std::size_t n) { return n ? static_cast<std::size_t>(rng_() % n) : 0; }
-  std::mt19937& rng() { return rng_; }
+  Rng& rng() { return rng_; }
 
  private:
   float edit(float x) {
@@ -182,7 +201,7 @@ class Mutator {
     r.direction[b] = static_cast<float>(s * x + c * y);
   }
 
-  std::mt19937 rng_;
+  Rng rng_;
   std::size_t max_quads_;
 };
 
@@ -198,13 +217,18 @@ std::size_t prefix_length(const std::uint8_t* data, std::size_t size, ReadPrefix
 // A byte splice: a prefix of one parent and a suffix of the other (half of
 // the custom crossovers, and all of them with QUADCHECK_FUZZ_NO_MUTATOR=1).
 inline std::size_t splice(const std::uint8_t* d1, std::size_t s1, const std::uint8_t* d2, std::size_t s2,
+                          std::uint8_t* out, std::size_t max_size, Rng& rng) {
+  const std::size_t a = s1 ? static_cast<std::size_t>(rng() % (s1 + 1)) : 0;
+  const std::size_t b = s2 ? static_cast<std::size_t>(rng() % (s2 + 1)) : 0;
+  const std::size_t na = std::min(a, max_size), nb = std::min(s2 - b, max_size - na);
+  std::memmove(out, d1, na);
+  std::memmove(out + na, d2 + b, nb);
+  return na + nb;
+}
+inline std::size_t splice(const std::uint8_t* d1, std::size_t s1, const std::uint8_t* d2, std::size_t s2,
                           std::uint8_t* out, std::size_t max_size, unsigned seed) {
-  std::mt19937 rng(seed);
-  const std::size_t a = s1 ? rng() % (s1 + 1) : 0, b = s2 ? rng() % (s2 + 1) : 0;
-  std::size_t n = 0;
-  for (std::size_t k = 0; k < a && n < max_size; ++k) out[n++] = d1[k];
-  for (std::size_t k = b; k < s2 && n < max_size; ++k) out[n++] = d2[k];
-  return n;
+  Rng rng(seed);
+  return splice(d1, s1, d2, s2, out, max_size, rng);
 }
 
 // LLVMFuzzerCustomMutator for a target whose input is `prefix, vector`.
@@ -235,7 +259,7 @@ std::size_t custom_crossover(const std::uint8_t* d1, std::size_t s1, const std::
                              std::uint8_t* out, std::size_t max_size, unsigned seed, std::size_t max_quads,
                              ReadPrefix read_prefix) {
   Mutator m(seed, max_quads);
-  if (m.pick(2) == 0) return splice(d1, s1, d2, s2, out, max_size, seed);  // keeps STRUCTURED recipes
+  if (m.pick(2) == 0) return splice(d1, s1, d2, s2, out, max_size, m.rng());  // keeps STRUCTURED recipes
   std::vector<std::uint8_t> pre(d1, d1 + prefix_length(d1, s1, read_prefix));
   Bytes a(d1, s1), b(d2, s2);
   read_prefix(a);

@@ -19,7 +19,8 @@
 //  * oracle::check_certified: every bound holds (all_within(), decided
 //    exactly); inputs of at most kExactCheckQuads quadrics (all of them at
 //    the default 4) also by the exact oracle::check, and the two agree;
-//    larger inputs likewise on one quadric picked by the input's hash;
+//    one larger input in four likewise on one quadric (the input's hash
+//    picks both);
 //  * every kFlip* rounding class occurs only where bound() flagged that
 //    decision at risk, on the flipped quadric (kFlipNearest: nearest or cap
 //    at risk; kFlipCap: cap at risk) - the mapping of
@@ -92,7 +93,9 @@ void note_error(std::size_t, std::size_t) {}
 // Regions of g_error: 0..9 bits of error (A..t1 of any quadric, t, point,
 // normal), 10..19 the ratio buckets of the same fields, 20..24 the ulp
 // distance of A, disc, t1, t0, the candidate to their thresholds.
-void error_features(const oracle::BoundsCheck& c, const core::Trace& tr) {
+// Not inlined: fuzz/coverage.ignorelist leaves it (by name) without coverage
+// instrumentation, its feedback being these counters.
+__attribute__((noinline)) void error_features(const oracle::BoundsCheck& c, const core::Trace& tr) {
   auto field = [](std::size_t f, float kf, const oracle::FieldCheck& fc) {
     if (!fc.defined) return;
     note_error(f, qf::bit_bucket(qf::error_ulps(kf, fc.observed)));
@@ -151,17 +154,22 @@ std::string field_failures(const oracle::BoundsCheck& c) {
 
 // Inputs of at most this many quadrics (every input at the default of 4)
 // are checked by both oracle::check_certified and the exact oracle::check,
-// which must agree: a differential test of the certified path. Larger
-// inputs have one quadric, picked by a hash of the input, checked exactly
-// too (exact_one_differs): check_certified's first tier uses the very
-// stage 1 (SIMD lanes) that bound() used, so only an exact check is
-// independent of it, and over a night every lane position is picked.
+// which must agree: a differential test of the certified path. Of the larger
+// inputs, one in kExactOneEvery (picked by a hash of the input) also has
+// one quadric, picked by the same hash, checked exactly (exact_one_differs):
+// check_certified's first tier uses the very stage 1 (SIMD lanes) that
+// bound() used, so only an exact check is independent of it. A fault there
+// is systematic (a lane position, a branch of stage 1), so a sample finds
+// it: over a night every lane position is picked thousands of times, and
+// the exact check of every larger input had cost about 5% of the execution
+// (docs/fuzzing.md, "Throughput per CPU second").
 constexpr std::size_t kExactCheckQuads = 4;
+constexpr std::uint64_t kExactOneEvery = 4;
 
-std::size_t pick_quadric(const std::uint8_t* data, std::size_t size, std::size_t n) {
+std::uint64_t input_hash(const std::uint8_t* data, std::size_t size) {
   std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a of the input
   for (std::size_t k = 0; k < size; ++k) h = (h ^ data[k]) * 0x100000001b3ULL;
-  return static_cast<std::size_t>(h % n);
+  return h;
 }
 
 // The exact check() of quadric x alone (check() on the vector of that one
@@ -240,8 +248,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (v.num_quads <= static_cast<std::int32_t>(kExactCheckQuads)) {
       const std::string diff = oracle::certified_mismatch(c, oracle::check(v, tr, prof, b));
       if (!diff.empty()) qf::fail(kTarget, "check_certified differs from check: " + diff + context(v, prof));
-    } else {
-      const std::size_t x = pick_quadric(data, size, static_cast<std::size_t>(v.num_quads));
+    } else if (const std::uint64_t h = input_hash(data, size); h % kExactOneEvery == 0) {
+      const std::size_t x = static_cast<std::size_t>(h / kExactOneEvery % static_cast<std::uint64_t>(v.num_quads));
       const std::string diff = exact_one_differs(v, tr, prof, b, c, x);
       if (!diff.empty())
         qf::fail(kTarget, "check_certified differs from check at quadric " + std::to_string(x) + ": " + diff +
