@@ -11,9 +11,9 @@
 // checked-in seeds and regression inputs are meant for the default 4.
 //
 // Asserts (abort on failure), with the core model's own words as the result:
-//  * oracle::judge never gives UNEXPLAINED (class, rounding or geometry), the
-//    judge's model run agrees with ours (backend_matches_model), and the
-//    judge reports no bound bug;
+//  * oracle::judge (given our model run: its words, through the result
+//    record, must be the model's, backend_matches_model) never gives
+//    UNEXPLAINED (class, rounding or geometry), and reports no bound bug;
 //  * oracle::bound(v, trace, profile) does not throw (its replay reproduces
 //    the trace) and is defined exactly when the vector is in the domain;
 //  * oracle::check_certified: every bound holds (all_within(), decided
@@ -215,7 +215,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   oracle::Judgement j;
   oracle::VectorBounds b;
   try {
-    j = oracle::judge(v, res, opt);
+    j = oracle::judge(v, res, opt, out, tr);
     // The judge's own bound is bound(v, tr, prof) (the result is the model's,
     // backend_matches_model is asserted below); outside the domain it has
     // none, and bound() is asked directly.
@@ -229,7 +229,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                           oracle::class_name(j.rounding) + ", geometry " + oracle::class_name(j.geometry) +
                           "; " + j.explanation + context(v, prof));
   if (!j.backend_matches_model)
-    qf::fail(kTarget, "the judge's model run differs from core::evaluate" + context(v, prof));
+    qf::fail(kTarget, "the result record's words differ from core::evaluate's" + context(v, prof));
   if (j.bound_bug) qf::fail(kTarget, j.bound_bug_reason + context(v, prof));
 
   const bool in_domain = j.domain == oracle::Domain::kOk;

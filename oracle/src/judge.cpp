@@ -361,6 +361,13 @@ bool flip_flagged(const Judgement& j, const VectorBounds& b) {
 }
 
 Judgement judge(const vectors::Vector& v, const vectors::Result& res, const Options& opt) {
+  core::Trace tr;
+  const core::Output model = core::evaluate(v.input(), opt.profile, &tr);
+  return judge(v, res, opt, model, tr);
+}
+
+Judgement judge(const vectors::Vector& v, const vectors::Result& res, const Options& opt, const core::Output& model,
+                const core::Trace& tr) {
   Judgement j;
   Analysis an = analyze(v, opt);
   j.domain = an.domain;
@@ -368,8 +375,6 @@ Judgement judge(const vectors::Vector& v, const vectors::Result& res, const Opti
   j.geometric = an.geometric;
   j.quads = std::move(an.quads);
 
-  core::Trace tr;
-  const core::Output model = core::evaluate(v.input(), opt.profile, &tr);
   using core::same_words;
   // The backend "oracle" (`eval --backend oracle`) writes reference (a) as its
   // words and (b) as its `geometric` words: those are its model.

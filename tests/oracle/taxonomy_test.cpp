@@ -3,7 +3,9 @@
 // float32/rational emulation, recorded in the comments).
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "support.hpp"
 
@@ -31,6 +33,20 @@ Judgement run(const vectors::Vector& v, const Options& o = {}) {
   }
   EXPECT_EQ(j.cls, je.cls);
   EXPECT_NE(j.cls, Class::kUnexplained) << j.explanation;
+  // Given the model's run (the fuzz targets' form), judge() judges the same.
+  core::Trace tr;
+  const core::Output out = core::evaluate(v.input(), o.profile, &tr);
+  const Judgement jg = judge(v, model_result(v, o.profile), o, out, tr);
+  EXPECT_EQ(jg.cls, j.cls);
+  EXPECT_EQ(jg.rounding, j.rounding);
+  EXPECT_EQ(jg.geometry, j.geometry);
+  EXPECT_EQ(jg.backend_matches_model, j.backend_matches_model);
+  EXPECT_EQ(jg.kernel_index, j.kernel_index);
+  EXPECT_EQ(jg.flip_quad, j.flip_quad);
+  EXPECT_EQ(jg.explanation, j.explanation);
+  EXPECT_EQ(jg.bound_applies, j.bound_applies);
+  EXPECT_EQ(jg.bounds.describe(), j.bounds.describe());
+  EXPECT_EQ(std::bit_cast<std::uint64_t>(jg.worst_ratio), std::bit_cast<std::uint64_t>(j.worst_ratio));
   return j;
 }
 
@@ -308,6 +324,18 @@ TEST(Taxonomy, BackendMismatch) {
   EXPECT_EQ(j.cls, Class::kBackendMismatch);
   EXPECT_FALSE(j.backend_matches_model);
   EXPECT_EQ(j.vs_exact.words[1].ulps, 1u);
+}
+
+// The model run given to judge() is the one the result is compared with.
+TEST(Taxonomy, GivenModelRunIsTheOneCompared) {
+  const vectors::Vector v = make({kSphere}, kAlongX);
+  core::Trace tr;
+  core::Output out = core::evaluate(v.input(), {}, &tr);
+  EXPECT_TRUE(judge(v, model_result(v), {}, out, tr).backend_matches_model);
+  out.words[1] = std::nextafter(out.words[1], 0.0F);
+  const Judgement j = judge(v, model_result(v), {}, out, tr);
+  EXPECT_FALSE(j.backend_matches_model);
+  EXPECT_EQ(j.cls, Class::kBackendMismatch);
 }
 
 // Subnormal and huge inputs stay exact: the sphere scaled by 2^-140 (a

@@ -242,6 +242,12 @@ struct Judgement {
 inline constexpr const char* kOracleBackend = "oracle";
 Judgement judge(const vectors::Vector& v, const vectors::Result& kernel_result,
                 const Options& opt = {});
+// The same with the model's run given: `model` and `trace` must be
+// core::evaluate(v.input(), opt.profile, &trace) (what the one above
+// computes first). For callers that have run the model already, for its
+// trace: the fuzz targets, which would otherwise run it twice per input.
+Judgement judge(const vectors::Vector& v, const vectors::Result& kernel_result, const Options& opt,
+                const core::Output& model, const core::Trace& trace);
 
 // A normal the kernel's algorithm normalises has | |n| - 1 | <= this. The fast
 // inverse square root's relative error on every positive normal input lies in
