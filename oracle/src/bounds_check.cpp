@@ -455,9 +455,9 @@ bool fields_from_expansions(const float* q, const core::Ray& ray, const core::Qu
     if (!coeff_expansions(q, ray, ea, eb, ec, ed)) return false;
   } else {
     const TermsOf<E> terms(q, ray);
-    if (need & ~done & 1) terms.A(ea);
-    if (need & ~done & 2) terms.B(eb);
-    if (need & ~done & 4) terms.C(ec);
+    if (need & ~done & 1) terms.A(ea), ea.compress();
+    if (need & ~done & 2) terms.B(eb), eb.compress();
+    if (need & ~done & 4) terms.C(ec), ec.compress();
   }
   if (need < 0) need = defined_fields(t.branch, ea.sign(), ed.sign());
   const float kf[4] = {t.A, t.B, t.C, t.disc};

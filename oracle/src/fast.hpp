@@ -401,6 +401,39 @@ struct ExpansionOf {
     k += v != 0;
     m = k;
   }
+  // The same value in as few components as it takes: Shewchuk's Compress
+  // ("Adaptive Precision Floating-Point Arithmetic and Fast Robust
+  // Geometric Predicates", 1997, section 2.8): a pass from the largest
+  // component down, then one back up, each step a Fast-Two-Sum (exact for
+  // nonoverlapping components in round-to-nearest). Adding terms keeps one
+  // component per term that left an error; a B of twelve products keeps up
+  // to 21, where its exact value takes three or four doubles, and disc's
+  // pairwise products of those components are what overflowed the storage
+  // (docs/fuzzing.md, "Throughput per CPU second").
+  void compress() {
+    if (m < 2) return;
+    T g[N];
+    int bottom = m - 1;
+    T q = c[m - 1];
+    for (int i = m - 2; i >= 0; --i) {
+      const T sum = q + c[i], err = c[i] - (sum - q);
+      if (err != 0) {
+        g[bottom--] = sum;
+        q = err;
+      } else {
+        q = sum;
+      }
+    }
+    g[bottom] = q;
+    int top = 0;
+    for (int i = bottom + 1; i < m; ++i) {
+      const T sum = g[i] + q, err = q - (sum - g[i]);
+      if (err != 0) c[top++] = err;
+      q = sum;
+    }
+    c[top] = q;
+    m = top + (q != 0);
+  }
   // A copy of the components in use (a plain copy moves the whole array).
   void assign(const ExpansionOf& o) {
     m = o.m;
@@ -481,6 +514,7 @@ template <typename E>
 inline void abc_expansions(const float* q, const core::Ray& ray, E& A, E& B, E& C) {
   const TermsOf<E> t(q, ray);
   t.A(A), t.B(B), t.C(C);
+  A.compress(), B.compress(), C.compress();
 }
 
 // disc = B B - 4 A C from the expansions of A, B and C; false when its
@@ -508,11 +542,15 @@ template <typename E>
 inline bool coeff_expansions(const float* q, const core::Ray& ray, E& A, E& B, E& C, E& D) {
   const TermsOf<E> t(q, ray);
   t.B(B);
+  B.compress();
   // Each product adds two terms; the expansion holds at most as many
   // components as terms added.
   if (2 * B.m * B.m > E::kCap) return false;
   t.A(A), t.C(C);
-  return disc_expansion(A, B, C, D);
+  A.compress(), C.compress();
+  if (!disc_expansion(A, B, C, D)) return false;
+  D.compress();
+  return true;
 }
 
 // The exact signs and enclosures of A, B, C and disc (above); false as

@@ -14,6 +14,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -105,6 +106,57 @@ TEST_F(FilterInternal, LanesEqualScalarOnEveryTarget) {
     EXPECT_GT(lanes, 50000U) << hwy::TargetName(t);
     if (HasFailure()) FAIL() << "target " << hwy::TargetName(t);
   }
+}
+
+// Compress keeps an expansion's value exactly (subtracting the compressed
+// components from the raw expansion leaves exactly zero), keeps its sign,
+// leaves nonzero components of strictly increasing magnitude, and never adds
+// components: on A, B and C of generated scenes and random bit patterns, in
+// double and in binary128.
+template <typename E>
+void compress_check(const qv::Vector& v, std::size_t* before, std::size_t* after, int* worst) {
+  using T = typename E::Value;
+  for (std::size_t x = 0; x < static_cast<std::size_t>(v.num_quads); ++x) {
+    const qd::TermsOf<E> t(v.quads[x].data(), v.ray);
+    E raw[3];
+    t.A(raw[0]), t.B(raw[1]), t.C(raw[2]);
+    for (const E& r : raw) {
+      E c;
+      c.assign(r);
+      c.compress();
+      ASSERT_LE(c.m, r.m);
+      ASSERT_EQ(c.sign(), r.sign());
+      for (int k = 0; k < c.m; ++k) {
+        ASSERT_NE(c.c[k], T(0));
+        if (k + 1 < c.m) {
+          ASSERT_LT(c.c[k] < 0 ? -c.c[k] : c.c[k], c.c[k + 1] < 0 ? -c.c[k + 1] : c.c[k + 1]);
+        }
+      }
+      E diff;
+      diff.assign(r);
+      for (int k = 0; k < c.m; ++k) diff.add(-c.c[k]);
+      ASSERT_EQ(diff.m, 0) << "compress changed the value";
+      *before += static_cast<std::size_t>(r.m), *after += static_cast<std::size_t>(c.m);
+      *worst = std::max(*worst, c.m);
+    }
+  }
+}
+
+TEST_F(FilterInternal, ExpansionCompressKeepsTheValue) {
+  std::vector<qv::Vector> vs = generated();
+  std::mt19937_64 rng(5);
+  for (int k = 0; k < 3000; ++k) vs.push_back(random_bits(rng));
+  std::size_t before = 0, after = 0, before_q = 0, after_q = 0;
+  int worst = 0, worst_q = 0;
+  for (const auto& v : vs) {
+    compress_check<qd::ExpansionD>(v, &before, &after, &worst);
+    compress_check<qd::Expansion>(v, &before_q, &after_q, &worst_q);
+    if (HasFailure()) FAIL() << "vector " << v.id;
+  }
+  std::printf("compress: double %zu -> %zu components (at most %d after), binary128 %zu -> %zu (at most %d)\n",
+              before, after, worst, before_q, after_q, worst_q);
+  EXPECT_LT(after, before);
+  EXPECT_LT(after_q, before_q);
 }
 
 // next_up and next_down are nextafter towards +inf and -inf on every
