@@ -166,10 +166,20 @@ std::string field_failures(const oracle::BoundsCheck& c) {
 constexpr std::size_t kExactCheckQuads = 4;
 constexpr std::uint64_t kExactOneEvery = 4;
 
+// A hash of the input, eight bytes a step (FNV-1a's constants, then
+// SplitMix64's finaliser, so the low bits the picks use depend on every byte).
 std::uint64_t input_hash(const std::uint8_t* data, std::size_t size) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a of the input
-  for (std::size_t k = 0; k < size; ++k) h = (h ^ data[k]) * 0x100000001b3ULL;
-  return h;
+  std::uint64_t h = 0xcbf29ce484222325ULL ^ size;
+  std::size_t k = 0;
+  for (; k + 8 <= size; k += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, data + k, 8);
+    h = (h ^ w) * 0x100000001b3ULL;
+  }
+  for (; k < size; ++k) h = (h ^ data[k]) * 0x100000001b3ULL;
+  h = (h ^ (h >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  h = (h ^ (h >> 27)) * 0x94D049BB133111EBULL;
+  return h ^ (h >> 31);
 }
 
 // The exact check() of quadric x alone (check() on the vector of that one
@@ -213,13 +223,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   opt.profile = prof;
 
   oracle::Judgement j;
-  oracle::VectorBounds b;
+  oracle::VectorBounds own;
+  const oracle::VectorBounds* bp = &j.bounds;
   try {
     j = oracle::judge(v, res, opt, out, tr);
     // The judge's own bound is bound(v, tr, prof) (the result is the model's,
     // backend_matches_model is asserted below); outside the domain it has
     // none, and bound() is asked directly.
-    b = j.bound_applies ? j.bounds : oracle::bound(v, tr, prof);
+    if (!j.bound_applies) own = oracle::bound(v, tr, prof), bp = &own;
   } catch (const std::exception& e) {
     qf::fail(kTarget, std::string("exception: ") + e.what() + context(v, prof));
   }
@@ -231,6 +242,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!j.backend_matches_model)
     qf::fail(kTarget, "the result record's words differ from core::evaluate's" + context(v, prof));
   if (j.bound_bug) qf::fail(kTarget, j.bound_bug_reason + context(v, prof));
+  const oracle::VectorBounds& b = *bp;
 
   const bool in_domain = j.domain == oracle::Domain::kOk;
   if (b.defined != in_domain)
