@@ -517,38 +517,47 @@ inline void abc_expansions(const float* q, const core::Ray& ray, E& A, E& B, E& 
   A.compress(), B.compress(), C.compress();
 }
 
-// disc = B B - 4 A C from the expansions of A, B and C; false when its
-// 2 (m_B^2 + m_A m_C) terms would not fit the storage. (B_x B_y and B_y B_x
-// are one term 2 B_x B_y: the factor 2 is exact.)
+// disc = B B - 4 A C from the expansions of A, B and C. Its terms are added
+// a row at a time (B_x times B_x .. B_m, then A_x times C), and D is
+// compressed when the next row would not fit its storage; false when even
+// then it would not (operands whose exact disc needs that many components).
+// (B_x B_y and B_y B_x are one term 2 B_x B_y: the factor 2 is exact.)
+// Before the compression between rows, the whole 2 (m_B^2 + m_A m_C) terms
+// had to fit at once, and discs of six-component B fell to binary128.
 template <typename E>
 inline bool disc_expansion(const E& A, const E& B, const E& C, E& D) {
-  if (2 * (B.m * B.m + A.m * C.m) > E::kCap) return false;
+  auto room = [&D](int terms) {
+    if (D.m + terms <= E::kCap) return true;
+    D.compress();
+    return D.m + terms <= E::kCap;
+  };
   typename E::Value p, r;
   for (int x = 0; x < B.m; ++x) {
+    if (!room(2 * (B.m - x))) return false;
     two_prod(B.c[x], B.c[x], &p, &r), D.add(p), D.add(r);
     for (int y = x + 1; y < B.m; ++y) two_prod(2 * B.c[x], B.c[y], &p, &r), D.add(p), D.add(r);
   }
-  for (int x = 0; x < A.m; ++x)
+  for (int x = 0; x < A.m; ++x) {
+    if (!room(2 * C.m)) return false;
     for (int y = 0; y < C.m; ++y) two_prod(-4 * A.c[x], C.c[y], &p, &r), D.add(p), D.add(r);  // -4 a exact
+  }
   return true;
 }
 
-// The exact A, B, C and disc as expansions. False when disc's
-// 2 (m_B^2 + m_A m_C) terms would not fit the expansion's storage (A, B, C
-// with many components: the caller falls back to GMP).
-// (B first: a B of more than sqrt(kCap / 2) components cannot fit, and the
-// rest is not computed.)
+// The exact A, B, C and disc as expansions, each compressed. False when
+// disc would not fit the expansion's storage (disc_expansion; the caller
+// falls back to the next tier).
+// (B first: a B of more than kCap / 2 components cannot make a row of disc,
+// and the rest is not computed.)
 template <typename E>
 inline bool coeff_expansions(const float* q, const core::Ray& ray, E& A, E& B, E& C, E& D) {
   const TermsOf<E> t(q, ray);
   t.B(B);
   B.compress();
-  // Each product adds two terms; the expansion holds at most as many
-  // components as terms added.
-  if (2 * B.m * B.m > E::kCap) return false;
+  if (2 * B.m > E::kCap) return false;
   t.A(A), t.C(C);
   A.compress(), C.compress();
-  if (!disc_expansion(A, B, C, D)) return false;
+  if (2 * C.m > E::kCap || !disc_expansion(A, B, C, D)) return false;
   D.compress();
   return true;
 }

@@ -282,8 +282,12 @@ TEST(Agreement, FilterMatchesExactOnAMillionVectors) {
               static_cast<unsigned long long>(fast_quads.load()), static_cast<unsigned long long>(exact_quads.load()),
               100.0 * static_cast<double>(exact_quads.load()) /
                   static_cast<double>(fast_quads.load() + exact_quads.load() + 1));
-  EXPECT_GT(exact_quads.load(), 0u);  // the adversarial vectors reach the exact path
-  EXPECT_GT(fast_quads.load(), exact_quads.load());
+  // The filter's strength: since the double expansions compress between
+  // disc's rows (fast.hpp disc_expansion), no quadric of these vectors has
+  // needed GMP for its decisions (4,563 of 1.6 M, 0.285%, did before); at most one in 10^4
+  // may. The exact decisions themselves are the force_exact runs above.
+  EXPECT_LE(exact_quads.load() * 10000, fast_quads.load() + exact_quads.load());
+  EXPECT_GT(fast_quads.load(), 0u);
   std::printf("binary128 tier: quads %llu, references %llu\n", static_cast<unsigned long long>(c.quads_tight),
               static_cast<unsigned long long>(c.outputs_tight));
   EXPECT_GT(c.quads_tight, 0u);
