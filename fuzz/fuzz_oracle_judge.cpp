@@ -32,7 +32,8 @@
 // counters for the size of the errors (bits per field, error/bound ratio,
 // ulp distance of each decision to its threshold). With
 // QUADCHECK_FUZZ_REPORT=1 each input prints "quadcheck-fuzz: class <name>"
-// (the nightly job records when each class was first reached).
+// (the nightly job records when each class was first reached); with
+// QUADCHECK_FUZZ_COUNTERS=1 the oracle's counters are printed at exit.
 #include <charconv>
 #include <cstddef>
 #include <cstdint>
@@ -115,6 +116,30 @@ __attribute__((noinline)) void error_features(const oracle::BoundsCheck& c, cons
   field(7, tr.t_final, c.t);
   for (std::size_t k = 0; k < 3; ++k) field(8, tr.point[k], c.point[k]), field(9, 1.0F, c.normal[k]);
 }
+
+// QUADCHECK_FUZZ_COUNTERS=1: at exit, on stderr, the oracle's counters over
+// every input run (oracle::counters(): what the filter, the second tier and
+// GMP decided), to see where the judge's time goes on a corpus (the replay
+// driver or libFuzzer's -runs; docs/fuzzing.md, "Throughput per CPU second").
+void print_counters() {
+  const oracle::Counters c = oracle::counters();
+  std::fprintf(stderr,
+               "quadcheck-fuzz: counters quads fast %llu exact %llu tight %llu | compares fast %llu exact %llu | "
+               "outputs fast %llu exact %llu tight %llu | hits fast %llu exact %llu tight %llu | fields fast %llu "
+               "exact %llu\n",
+               static_cast<unsigned long long>(c.quads_fast), static_cast<unsigned long long>(c.quads_exact),
+               static_cast<unsigned long long>(c.quads_tight), static_cast<unsigned long long>(c.compares_fast),
+               static_cast<unsigned long long>(c.compares_exact), static_cast<unsigned long long>(c.outputs_fast),
+               static_cast<unsigned long long>(c.outputs_exact), static_cast<unsigned long long>(c.outputs_tight),
+               static_cast<unsigned long long>(c.hits_fast), static_cast<unsigned long long>(c.hits_exact),
+               static_cast<unsigned long long>(c.hits_tight), static_cast<unsigned long long>(c.fields_fast),
+               static_cast<unsigned long long>(c.fields_exact));
+}
+[[maybe_unused]] const bool g_counters_at_exit = [] {
+  const char* e = std::getenv("QUADCHECK_FUZZ_COUNTERS");
+  if (e && *e && *e != '0') std::atexit(print_counters);
+  return true;
+}();
 
 bool report_classes() {
   static const bool on = [] {
