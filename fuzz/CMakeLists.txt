@@ -25,7 +25,9 @@ if(QUADCHECK_LIBFUZZER)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/nightly_test.sh ${PROJECT_BINARY_DIR} ${QUADCHECK_FUZZ_FAST_DIR})
   set_tests_properties(fuzz_nightly_script PROPERTIES LABELS "fuzz;nightly;nightly-fuzz" TIMEOUT 900)
 endif()
-# The error-magnitude features' helpers (fuzz_mutator.hpp) against plain spellings.
+# fuzz_mutator.hpp outside libFuzzer: the error-magnitude features' helpers
+# against plain spellings, and the mutator's promise (mutants decode to the
+# vectors they encode, within max_size).
 quadcheck_add_test(NAME test_fuzz_features SOURCES mutator_test.cpp
                    LIBS quadcheck::vectors quadcheck::core LABELS unit)
 # The reader of the targets' libFuzzer options files (fuzz/<name>.options).

@@ -58,7 +58,7 @@ inline std::size_t encode_raw(const std::uint8_t* prefix, std::size_t prefix_len
   if (head > max_size) return 0;
   std::size_t n = v.num_quads > 0 ? static_cast<std::size_t>(v.num_quads) : 0;
   n = std::min({n, v.quads.size(), (max_size - head) / 40});
-  std::memmove(out, prefix, prefix_len);
+  if (prefix_len != 0 && out != prefix) std::memmove(out, prefix, prefix_len);  // (an empty prefix may be null)
   std::uint8_t* o = out + prefix_len;
   *o++ = 0;  // RAW mode
   *o++ = v.num_quads < 0 ? static_cast<std::uint8_t>(std::min(0xF7 - v.num_quads, 0xFF)) : static_cast<std::uint8_t>(n);
@@ -221,8 +221,8 @@ inline std::size_t splice(const std::uint8_t* d1, std::size_t s1, const std::uin
   const std::size_t a = s1 ? static_cast<std::size_t>(rng() % (s1 + 1)) : 0;
   const std::size_t b = s2 ? static_cast<std::size_t>(rng() % (s2 + 1)) : 0;
   const std::size_t na = std::min(a, max_size), nb = std::min(s2 - b, max_size - na);
-  std::memmove(out, d1, na);
-  std::memmove(out + na, d2 + b, nb);
+  if (na != 0) std::memmove(out, d1, na);
+  if (nb != 0) std::memmove(out + na, d2 + b, nb);
   return na + nb;
 }
 inline std::size_t splice(const std::uint8_t* d1, std::size_t s1, const std::uint8_t* d2, std::size_t s2,

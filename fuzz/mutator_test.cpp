@@ -150,6 +150,29 @@ TEST(FuzzMutator, MutantsAreCanonicalInputsWithinMaxSize) {
   EXPECT_GT(g_byte_mutations, 100);
 }
 
+// A target without a prefix (fuzz_kernel_diff): the empty prefix's
+// pointer is null, and the mutants still decode (under UBSan, a null
+// pointer passed to memmove aborts even with length 0).
+void no_prefix(qb::Bytes&) {}
+TEST(FuzzMutator, TargetsWithoutAPrefix) {
+  qf::Rng rng(5);
+  for (int k = 0; k < 2000; ++k) {
+    auto in = random_bytes(rng, 2100);
+    const std::size_t size = 1 + rng() % 1500;
+    const std::size_t n =
+        qf::custom_mutate(in.data(), size, in.size(), static_cast<unsigned>(rng()), kMaxQuads, no_prefix);
+    ASSERT_LE(n, in.size());
+    const auto b = random_bytes(rng, 1 + rng() % 900);
+    std::vector<std::uint8_t> out(2100);
+    ASSERT_LE(qf::custom_crossover(in.data(), n, b.data(), b.size(), out.data(), out.size(),
+                                   static_cast<unsigned>(rng()), kMaxQuads, no_prefix),
+              out.size());
+  }
+  std::vector<std::uint8_t> out(64);
+  quadcheck::vectors::Vector v;
+  EXPECT_EQ(qf::encode_raw(nullptr, 0, v, out.data(), out.size()), 27u);  // mode, count, flag, ray
+}
+
 TEST(FuzzMutator, CrossoverChildrenDecode) {
   qf::Rng rng(4);
   int spliced = 0, mixed = 0;

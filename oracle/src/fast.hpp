@@ -520,7 +520,7 @@ inline void abc_expansions(const float* q, const core::Ray& ray, E& A, E& B, E& 
 // disc = B B - 4 A C from the expansions of A, B and C. Its terms are added
 // a row at a time (B_x times B_x .. B_m, then A_x times C), and D is
 // compressed when the next row would not fit its storage; false when even
-// then it would not (operands whose exact disc needs that many components).
+// then it would not (the compressed partial sum and one row exceed it).
 // (B_x B_y and B_y B_x are one term 2 B_x B_y: the factor 2 is exact.)
 // Before the compression between rows, the whole 2 (m_B^2 + m_A m_C) terms
 // had to fit at once, and discs of six-component B fell to binary128.

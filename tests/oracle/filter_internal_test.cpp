@@ -18,6 +18,7 @@
 #include <random>
 #include <vector>
 
+#include "exact.hpp"
 #include "fast.hpp"
 #include "hwy/targets.h"
 #include "internal.hpp"
@@ -157,6 +158,45 @@ TEST_F(FilterInternal, ExpansionCompressKeepsTheValue) {
               before, after, worst, before_q, after_q, worst_q);
   EXPECT_LT(after, before);
   EXPECT_LT(after_q, before_q);
+}
+
+// The exact A, B, C and disc as double expansions (coeff_expansions: disc a
+// row at a time, compressed between rows) equal exact_quad's GMP values
+// exactly, on generated scenes and random bit patterns; among them discs
+// whose terms would not all have fit the storage at once (the
+// row-by-row compression is what let them through).
+TEST_F(FilterInternal, CoeffExpansionsEqualGmp) {
+  std::vector<qv::Vector> vs = generated();
+  std::mt19937_64 rng(9);
+  for (int k = 0; k < 3000; ++k) vs.push_back(random_bits(rng));
+  auto value = [](const qd::ExpansionD& e) {
+    qd::Dy sum = qd::dy_from_int(0);
+    for (int k = 0; k < e.m; ++k) sum = sum + qd::dy_from_double(e.c[k]);
+    return sum;
+  };
+  std::size_t fitted = 0, long_discs = 0, failed = 0;
+  for (const auto& v : vs) {
+    for (std::size_t x = 0; x < static_cast<std::size_t>(v.num_quads); ++x) {
+      const float* q = v.quads[x].data();
+      qd::ExpansionD A, B, C, D;
+      if (!qd::coeff_expansions(q, v.ray, A, B, C, D)) {
+        ++failed;
+        continue;
+      }
+      ++fitted;
+      if (2 * (B.m * B.m + A.m * C.m) > qd::ExpansionD::kCap) ++long_discs;
+      const qd::ExactQuad e = qd::exact_quad(q, v.ray);
+      ASSERT_EQ(qd::cmp(value(A), e.A), 0) << v.id << " quad " << x;
+      ASSERT_EQ(qd::cmp(value(B), e.B), 0) << v.id << " quad " << x;
+      ASSERT_EQ(qd::cmp(value(C), e.C), 0) << v.id << " quad " << x;
+      ASSERT_EQ(qd::cmp(value(D), e.D), 0) << v.id << " quad " << x;
+      ASSERT_EQ(D.sign(), qd::sign(e.D)) << v.id << " quad " << x;
+    }
+  }
+  std::printf("coeff_expansions: %zu fitted (%zu discs of more terms than the storage), %zu did not\n", fitted,
+              long_discs, failed);
+  EXPECT_GT(fitted, 50000u);
+  EXPECT_GT(long_discs, 100u);
 }
 
 // next_up and next_down are nextafter towards +inf and -inf on every
