@@ -406,10 +406,9 @@ struct ExpansionOf {
   // Geometric Predicates", 1997, section 2.8): a pass from the largest
   // component down, then one back up, each step a Fast-Two-Sum (exact for
   // nonoverlapping components in round-to-nearest). Adding terms keeps one
-  // component per term that left an error; a B of twelve products keeps up
-  // to 21, where its exact value takes three or four doubles, and disc's
-  // pairwise products of those components are what overflowed the storage
-  // (docs/fuzzing.md, "Throughput per CPU second").
+  // component per term that left an error, often more than the exact value
+  // needs, and disc's pairwise products of B's components are what
+  // overflowed the storage (docs/fuzzing.md, "Throughput per CPU second").
   void compress() {
     if (m < 2) return;
     T g[N];
