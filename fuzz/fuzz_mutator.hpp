@@ -82,15 +82,17 @@ inline std::size_t encode_raw(const std::uint8_t* prefix, std::size_t prefix_len
 // a std::mt19937 (624 words, then a whole-state twist on the first draw)
 // had cost more than the moves themselves (docs/fuzzing.md, "Throughput per
 // CPU second").
+// SplitMix64's finaliser: every output bit depends on every input bit (also
+// the targets' input hashes end with it).
+inline std::uint64_t mix64(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xBF58'476D'1CE4'E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D0'49BB'1331'11EBULL;
+  return z ^ (z >> 31);
+}
 class Rng {
  public:
   explicit Rng(std::uint64_t seed) : s_(seed) {}
-  std::uint64_t operator()() {
-    std::uint64_t z = (s_ += 0x9E37'79B9'7F4A'7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58'476D'1CE4'E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D0'49BB'1331'11EBULL;
-    return z ^ (z >> 31);
-  }
+  std::uint64_t operator()() { return mix64(s_ += 0x9E37'79B9'7F4A'7C15ULL); }
 
  private:
   std::uint64_t s_;

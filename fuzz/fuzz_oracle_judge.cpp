@@ -202,9 +202,7 @@ std::uint64_t input_hash(const std::uint8_t* data, std::size_t size) {
     h = (h ^ w) * 0x100000001b3ULL;
   }
   for (; k < size; ++k) h = (h ^ data[k]) * 0x100000001b3ULL;
-  h = (h ^ (h >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  h = (h ^ (h >> 27)) * 0x94D049BB133111EBULL;
-  return h ^ (h >> 31);
+  return qf::mix64(h);
 }
 
 // The exact check() of quadric x alone (check() on the vector of that one
